@@ -2,7 +2,7 @@
 //! morph state.
 
 use crate::error::{DynamicsError, Result};
-use crate::table::{Bounds, Cell, CoefficientTables};
+use crate::table::{Bounds, CoefficientTables, Packed};
 use nalgebra::Vector3;
 
 /// Control positions.
@@ -52,6 +52,7 @@ pub struct AeroInput {
 impl AeroInput {
     /// The flow angles of a body-axis air velocity $(u, v, w)$: $\alpha = \operatorname{atan2}(w, u)$
     /// (the slides' "tan α = u/w" is the reciprocal and wrong), $\beta = \arcsin(v/V)$.
+    #[inline]
     pub fn from_velocity(
         velocity: &Vector3<f64>,
         rates: Vector3<f64>,
@@ -76,6 +77,7 @@ impl AeroInput {
     }
 
     /// Dynamic pressure, Pa.
+    #[inline]
     pub fn dynamic_pressure(&self) -> f64 {
         0.5 * self.density * self.airspeed * self.airspeed
     }
@@ -99,6 +101,7 @@ pub trait AeroModel {
 
 /// Body-axis force and moment from wind-axis lift, drag and side force and stability-axis
 /// moment coefficients.
+#[inline]
 pub fn loads_from_coefficients(input: &AeroInput, reference: [f64; 3], c: [f64; 6]) -> AeroLoads {
     let [area, chord, span] = reference;
     let qs = input.dynamic_pressure() * area;
@@ -161,10 +164,11 @@ pub struct TableAero {
     cm0: f64,
     reference: [f64; 3],
     lateral: LateralDerivatives,
-    index: [Option<usize>; 13],
+    /// The tables of [`NAMES`] node by node, the constants standing in for absent ones.
+    packed: Packed<13>,
 }
 
-/// The tables [`TableAero`] reads, in the order of its index.
+/// The tables [`TableAero`] reads, in the order of its packing; the first eight are required.
 const NAMES: [&str; 13] = [
     "CL0",
     "CL_alpha",
@@ -191,26 +195,22 @@ impl TableAero {
         reference: [f64; 3],
         lateral: LateralDerivatives,
     ) -> Result<Self> {
-        let mut aero = Self { tables, bounds: Bounds::Error, cd0, cm0, reference, lateral, index: [None; 13] };
-        aero.resolve()?;
-        Ok(aero)
+        let packed = Self::pack(&tables, cd0, cm0, reference)?;
+        Ok(Self { tables, bounds: Bounds::Error, cd0, cm0, reference, lateral, packed })
     }
 
-    fn resolve(&mut self) -> Result<()> {
-        for (k, name) in NAMES.iter().enumerate() {
-            self.index[k] = self.tables.index(name);
-            if k < 8 && self.index[k].is_none() {
-                return Err(DynamicsError::Table(format!("table aerodynamics need a {name:?} table")));
-            }
+    fn pack(tables: &CoefficientTables, cd0: f64, cm0: f64, reference: [f64; 3]) -> Result<Packed<13>> {
+        if let Some(name) = NAMES[..8].iter().find(|name| !tables.has(name)) {
+            return Err(DynamicsError::Table(format!("table aerodynamics need a {name:?} table")));
         }
-        Ok(())
+        let [s, c, b] = reference;
+        Ok(tables.pack(NAMES, [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, cd0, cm0, s, c, b]))
     }
 
     /// The same with other tables.
-    pub fn with_tables(mut self, tables: CoefficientTables) -> Result<Self> {
-        self.tables = tables;
-        self.resolve()?;
-        Ok(self)
+    pub fn with_tables(self, tables: CoefficientTables) -> Result<Self> {
+        let packed = Self::pack(&tables, self.cd0, self.cm0, self.reference)?;
+        Ok(Self { tables, packed, ..self })
     }
 
     /// The same with another out-of-grid rule.
@@ -229,20 +229,16 @@ impl TableAero {
         self.bounds
     }
 
-    /// Table `k` of [`NAMES`] in `cell`, or `default` when that table is absent.
-    fn get(&self, k: usize, cell: &Cell, default: f64) -> f64 {
-        self.index[k].map_or(default, |i| self.tables.value(i, cell))
+    /// Every coefficient of [`NAMES`] at a morph state.
+    #[inline]
+    fn interpolate(&self, morph: &MorphState) -> Result<[f64; 13]> {
+        Ok(self.packed.at(&self.tables.cell(morph.sweep, morph.span, self.bounds)?))
     }
 
     /// Reference area, chord and span at a morph state.
     pub fn reference_at(&self, morph: &MorphState) -> Result<[f64; 3]> {
-        let cell = self.tables.cell(morph.sweep, morph.span, self.bounds)?;
-        Ok(self.reference_in(&cell))
-    }
-
-    fn reference_in(&self, cell: &Cell) -> [f64; 3] {
-        let [s, c, b] = self.reference;
-        [self.get(10, cell, s), self.get(11, cell, c), self.get(12, cell, b)]
+        let c = self.interpolate(morph)?;
+        Ok([c[10], c[11], c[12]])
     }
 
     /// The coefficient named `name` at a morph state (`CD0` and `Cm0` fall back to the constants).
@@ -251,31 +247,24 @@ impl TableAero {
             .iter()
             .position(|n| *n == name)
             .ok_or_else(|| DynamicsError::Table(format!("no coefficient {name:?}")))?;
-        let cell = self.tables.cell(morph.sweep, morph.span, self.bounds)?;
-        let default = match k {
-            8 => self.cd0,
-            9 => self.cm0,
-            10..=12 => self.reference[k - 10],
-            _ => 0.0,
-        };
-        Ok(self.get(k, &cell, default))
+        Ok(self.interpolate(morph)?[k])
     }
 
     /// The six coefficients $[C_L, C_D, C_Y, C_l, C_m, C_n]$ at an input.
     pub fn coefficients(&self, i: &AeroInput) -> Result<[f64; 6]> {
-        let cell = self.tables.cell(i.morph.sweep, i.morph.span, self.bounds)?;
-        Ok(self.coefficients_in(i, &cell))
+        Ok(self.coefficients_of(i, &self.interpolate(&i.morph)?))
     }
 
-    fn coefficients_in(&self, i: &AeroInput, cell: &Cell) -> [f64; 6] {
-        let [_, chord, span] = self.reference_in(cell);
+    /// [`Self::coefficients`] from the interpolated tables `t`.
+    #[inline]
+    fn coefficients_of(&self, i: &AeroInput, t: &[f64; 13]) -> [f64; 6] {
+        let [cl0, cl_a, cl_q, cl_de, cd_a, cm_a, cm_q, cm_de, cd0, cm0, _, chord, span] = *t;
         let q_hat = i.rates.y * chord / (2.0 * i.airspeed);
         let (p_hat, r_hat) = (i.rates.x * span / (2.0 * i.airspeed), i.rates.z * span / (2.0 * i.airspeed));
         let de = i.controls.elevator;
-        let g = |k: usize| self.get(k, cell, 0.0);
-        let cl = g(0) + g(1) * i.alpha + g(2) * q_hat + g(3) * de;
-        let cd = self.get(8, cell, self.cd0) + g(4) * i.alpha;
-        let cm = self.get(9, cell, self.cm0) + g(5) * i.alpha + g(6) * q_hat + g(7) * de;
+        let cl = cl0 + cl_a * i.alpha + cl_q * q_hat + cl_de * de;
+        let cd = cd0 + cd_a * i.alpha;
+        let cm = cm0 + cm_a * i.alpha + cm_q * q_hat + cm_de * de;
         let l = &self.lateral;
         let (da, dr) = (i.controls.aileron, i.controls.rudder);
         let cy = l.cy_beta * i.beta + l.cy_rudder * dr;
@@ -286,9 +275,10 @@ impl TableAero {
 }
 
 impl AeroModel for TableAero {
+    #[inline]
     fn loads(&self, input: &AeroInput) -> Result<AeroLoads> {
-        let cell = self.tables.cell(input.morph.sweep, input.morph.span, self.bounds)?;
-        Ok(loads_from_coefficients(input, self.reference_in(&cell), self.coefficients_in(input, &cell)))
+        let t = self.interpolate(&input.morph)?;
+        Ok(loads_from_coefficients(input, [t[10], t[11], t[12]], self.coefficients_of(input, &t)))
     }
 }
 

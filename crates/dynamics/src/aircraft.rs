@@ -5,7 +5,7 @@
 
 use crate::aero::{AeroInput, AeroModel, Controls, MorphState};
 use crate::atmosphere::isa;
-use crate::body::{Body, MassState};
+use crate::body::Body;
 use crate::error::{DynamicsError, Result};
 use crate::schedule::Schedule;
 use nalgebra::{Matrix3, SVector, UnitQuaternion, Vector3};
@@ -29,6 +29,7 @@ pub struct Propulsion {
 
 impl Propulsion {
     /// Thrust at a throttle setting and airspeed, N.
+    #[inline]
     pub fn thrust(&self, throttle: f64, airspeed: f64) -> f64 {
         throttle * (self.static_thrust + self.thrust_per_speed * airspeed).max(0.0)
     }
@@ -50,6 +51,7 @@ impl Morphing {
     }
 
     /// The morph state at time `t`.
+    #[inline]
     pub fn at(&self, t: f64) -> MorphState {
         MorphState { sweep: self.sweep.at(t).value, span: self.span.at(t).value }
     }
@@ -58,7 +60,7 @@ impl Morphing {
 /// Which moment equation to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum InertiaModel {
-    /// The full equations of a body with moving parts ([`MassState::accelerations`]).
+    /// The full equations of a body with moving parts ([`MassState::accelerations`](crate::body::MassState::accelerations)).
     #[default]
     MovingParts,
     /// Henry & Pines's $I\dot\omega + \dot I\omega + \omega\times I\omega$ about a fixed centre of gravity.
@@ -105,6 +107,7 @@ pub fn ned_to_body(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
 }
 
 /// [`ned_to_body`] from the angles' sines and cosines.
+#[inline]
 fn direction_cosines((sp, cp): (f64, f64), (st, ct): (f64, f64), (ss, cs): (f64, f64)) -> Matrix3<f64> {
     Matrix3::new(
         ct * cs,
@@ -147,7 +150,7 @@ impl<A: AeroModel> Aircraft<A> {
         gravity_body: &Vector3<f64>,
         h: f64,
         controls: &Controls,
-    ) -> Result<(Vector3<f64>, Vector3<f64>, MassState)> {
+    ) -> Result<(Vector3<f64>, Vector3<f64>)> {
         let mass = self.body.mass_state(t);
         let morph = self.morphing.at(t);
         let density = isa(h)?.density;
@@ -160,11 +163,10 @@ impl<A: AeroModel> Aircraft<A> {
         let weight = gravity_body * (mass.mass * self.gravity);
         let force = aero.force + thrust + weight;
         let moment = aero.moment + cg.cross(&force);
-        let (vdot, wdot) = match self.inertia_model {
-            InertiaModel::MovingParts => mass.accelerations(v, w, &force, &moment)?,
-            InertiaModel::Plain => mass.plain_accelerations(v, w, &force, &moment)?,
-        };
-        Ok((vdot, wdot, mass))
+        match self.inertia_model {
+            InertiaModel::MovingParts => mass.accelerations(v, w, &force, &moment),
+            InertiaModel::Plain => mass.plain_accelerations(v, w, &force, &moment),
+        }
     }
 
     /// $\dot{\mathbf x}$ for the Euler-angle state.
@@ -173,7 +175,7 @@ impl<A: AeroModel> Aircraft<A> {
         let w = Vector3::new(x[3], x[4], x[5]);
         let (phi, theta) = (x[6].sin_cos(), x[7].sin_cos());
         let c = direction_cosines(phi, theta, x[8].sin_cos());
-        let (vdot, wdot, _) = self.accelerations(t, &v, &w, &(c * Vector3::z()), -x[11], controls)?;
+        let (vdot, wdot) = self.accelerations(t, &v, &w, &(c * Vector3::z()), -x[11], controls)?;
         let (sp, cp) = phi;
         let (tt, ct) = (theta.0 / theta.1, theta.1);
         let euler = Vector3::new(w.x + (w.y * sp + w.z * cp) * tt, w.y * cp - w.z * sp, (w.y * sp + w.z * cp) / ct);
@@ -194,7 +196,7 @@ impl<A: AeroModel> Aircraft<A> {
         let q = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(x[6], x[7], x[8], x[9]));
         // q turns body vectors into NED ones.
         let c = q.to_rotation_matrix().matrix().transpose();
-        let (vdot, wdot, _) = self.accelerations(t, &v, &w, &(c * Vector3::z()), -x[12], controls)?;
+        let (vdot, wdot) = self.accelerations(t, &v, &w, &(c * Vector3::z()), -x[12], controls)?;
         let qdot = q.quaternion() * nalgebra::Quaternion::new(0.0, w.x, w.y, w.z) * 0.5;
         let position = q * v;
         let mut dx = QuaternionState::zeros();

@@ -23,6 +23,7 @@ const GAMMA: f64 = 1.4;
 const TROPOPAUSE: f64 = 11_000.0;
 
 /// ISA properties at geopotential `altitude` (m), valid from −1 km to 20 km.
+#[inline]
 pub fn isa(altitude: f64) -> Result<Air> {
     if !(altitude.is_finite() && (-1000.0..=20_000.0).contains(&altitude)) {
         return Err(DynamicsError::OutOfRange { name: "altitude", value: altitude, valid: "−1 km to 20 km" });

@@ -54,6 +54,7 @@ impl MassState {
     }
 
     /// The centre of gravity, m.
+    #[inline]
     pub fn cg(&self) -> Vector3<f64> {
         self.first_moment / self.mass
     }
@@ -66,6 +67,7 @@ impl MassState {
     /// $\dot{\boldsymbol\omega} = I_{cg}^{-1}(\mathbf m - \mathbf S\times\mathbf f/m)$ and
     /// $\dot{\mathbf v}_O = (\mathbf f + \mathbf S\times\dot{\boldsymbol\omega})/m$; otherwise (or for a badly
     /// conditioned $I_{cg}$) the whole system is factorised.
+    #[inline]
     pub fn accelerations(
         &self,
         v: &Vector3<f64>,
@@ -255,6 +257,8 @@ struct Memo(std::sync::Mutex<MemoEntries>);
 #[derive(Default)]
 struct MemoEntries {
     recent: [Option<(f64, MassState)>; 2],
+    /// The entry of `recent` the next new time replaces (the older one).
+    older: usize,
     rest: Option<(Vec<f64>, MassState)>,
     values: Vec<f64>,
 }
@@ -360,6 +364,7 @@ impl Body {
     }
 
     /// The mass state at time `t`, about the body-axis origin.
+    #[inline]
     pub fn mass_state(&self, t: f64) -> MassState {
         // A busy memo (another thread) is passed by, not waited for.
         let Ok(mut memo) = self.memo.0.try_lock() else { return self.compute_mass_state(t) };
@@ -379,8 +384,9 @@ impl Body {
             }
         };
         memo.values = values;
-        memo.recent.swap(0, 1);
-        memo.recent[0] = Some((t, m));
+        let older = memo.older;
+        memo.recent[older] = Some((t, m));
+        memo.older = 1 - older;
         m
     }
 

@@ -25,6 +25,7 @@ pub enum Profile {
 
 impl Profile {
     /// $(s, ds/d\tau, d^2s/d\tau^2)$ at $\tau \in [0, 1]$.
+    #[inline]
     fn shape(self, tau: f64) -> [f64; 3] {
         match self {
             Profile::Linear => [tau, 1.0, 0.0],
@@ -97,6 +98,7 @@ impl Schedule {
     }
 
     /// Value, rate and acceleration at time `t`.
+    #[inline]
     pub fn at(&self, t: f64) -> Sample {
         let tau = (t - self.start) / self.duration;
         let change = self.to - self.from;

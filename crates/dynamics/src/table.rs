@@ -37,6 +37,27 @@ pub struct Cell {
     weights: [f64; 4],
 }
 
+/// Several tables stored node by node, so one cell interpolates them all in one pass
+/// ([`CoefficientTables::pack`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Packed<const N: usize> {
+    nodes: Vec<[f64; N]>,
+}
+
+impl<const N: usize> Packed<N> {
+    /// The packed values interpolated bilinearly in `cell` (a cell of the tables they were packed from).
+    #[inline]
+    pub fn at(&self, cell: &Cell) -> [f64; N] {
+        let mut out = [0.0; N];
+        for (&k, &w) in cell.nodes.iter().zip(&cell.weights) {
+            for (o, v) in out.iter_mut().zip(&self.nodes[k]) {
+                *o += w * v;
+            }
+        }
+        out
+    }
+}
+
 /// The thesis's SURFACES tables (Tables 2.2–2.9): sweep 0–30° by 5° (rows), span change 0–100 % by
 /// 10 % (columns), transcribed with the rows and columns labelled as the printed values show.
 pub const THESIS_SURFACES_CSV: &str = include_str!("../data/thesis_surfaces_tables.csv");
@@ -110,7 +131,18 @@ impl CoefficientTables {
         self.names.binary_search_by(|n| n.as_str().cmp(name)).ok()
     }
 
+    /// The tables `names` packed node by node, the constant `defaults[k]` standing in at every node
+    /// where there is no table `names[k]`.
+    pub fn pack<const N: usize>(&self, names: [&str; N], defaults: [f64; N]) -> Packed<N> {
+        let columns = names.map(|name| self.index(name));
+        let nodes = (0..self.sweep.len() * self.span.len())
+            .map(|node| std::array::from_fn(|k| columns[k].map_or(defaults[k], |c| self.data[c][node])))
+            .collect();
+        Packed { nodes }
+    }
+
     /// The cell holding (sweep, span).
+    #[inline]
     pub fn cell(&self, sweep: f64, span: f64, bounds: Bounds) -> Result<Cell> {
         let (i, s) = locate("sweep", &self.sweep, self.steps[0], sweep, bounds)?;
         let (j, t) = locate("span", &self.span, self.steps[1], span, bounds)?;
@@ -198,6 +230,7 @@ fn uniform_step(grid: &[f64]) -> Option<f64> {
 }
 
 /// The cell of `grid` (uniform with `step`, when given) holding `x`, and the fraction across it.
+#[inline]
 fn locate(name: &str, grid: &[f64], step: Option<f64>, x: f64, bounds: Bounds) -> Result<(usize, f64)> {
     let (lo, hi) = (grid[0], grid[grid.len() - 1]);
     let tolerance = 1e-12 * (hi - lo);
@@ -212,11 +245,18 @@ fn locate(name: &str, grid: &[f64], step: Option<f64>, x: f64, bounds: Bounds) -
         x.clamp(lo, hi)
     };
     // A uniform grid (the thesis's) is indexed directly; others by bisection.
-    let i = match step {
-        Some(step) => (((x - lo) / step) as usize).min(grid.len() - 2),
-        None => (grid.partition_point(|&g| g <= x).max(1) - 1).min(grid.len() - 2),
-    };
-    Ok((i, (x - grid[i]) / (grid[i + 1] - grid[i])))
+    let last = grid.len() - 2;
+    Ok(match step {
+        Some(step) => {
+            let u = (x - lo) / step;
+            let i = (u as usize).min(last);
+            (i, u - i as f64)
+        }
+        None => {
+            let i = (grid.partition_point(|&g| g <= x).max(1) - 1).min(last);
+            (i, (x - grid[i]) / (grid[i + 1] - grid[i]))
+        }
+    })
 }
 
 #[cfg(test)]
@@ -243,6 +283,17 @@ mod tests {
         for x in [0.05, 0.1, 0.4, 0.99] {
             assert_relative_eq!(t.at("f", x, 0.5, Bounds::Error).unwrap(), 3.0 * x + 0.5, epsilon = 1e-14);
         }
+    }
+
+    #[test]
+    fn packed_tables_match_each_table_and_default_the_absent() {
+        let t = CoefficientTables::thesis();
+        let packed = t.pack(["CL_alpha", "missing", "Cm_q"], [0.0, 0.25, 0.0]);
+        let (sweep, span) = (12f64.to_radians(), 0.37);
+        let values = packed.at(&t.cell(sweep, span, Bounds::Error).unwrap());
+        assert_relative_eq!(values[0], t.at("CL_alpha", sweep, span, Bounds::Error).unwrap(), epsilon = 1e-15);
+        assert_relative_eq!(values[1], 0.25, epsilon = 1e-15);
+        assert_relative_eq!(values[2], t.at("Cm_q", sweep, span, Bounds::Error).unwrap(), epsilon = 1e-14);
     }
 
     #[test]
