@@ -1,6 +1,7 @@
 //! A 200 s run of the default aircraft at 100 Hz (fixed-step RK4, 20 000 steps, 80 000 evaluations of
 //! the six-degree-of-freedom model with table aerodynamics and moving parts), span morphing from
-//! t = 11 s over 9 s: the thesis's open-loop study case.
+//! t = 11 s over 9 s: the thesis's open-loop study case; and, as the reference the run is measured
+//! against, single evaluations of the model mid-morph and at rest.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use morph_dynamics_core::aero::Controls;
@@ -25,6 +26,17 @@ fn bench(c: &mut Criterion) {
     group.bench_function("thesis_mav_200s_100Hz_rk4", |b| {
         b.iter(|| black_box(rk4(|t, x| aircraft.derivative(t, x, &controls), 0.0, x0, 200.0, 0.01, 10).unwrap()))
     });
+    // One evaluation at a new time for every call: mid-morph (the mass state computed afresh) and
+    // after the morph (the mass state from the at-rest memo).
+    for (name, start) in [("one_derivative_mid_morph", 15.0), ("one_derivative_at_rest", 100.0)] {
+        let mut t = start;
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                t += 1e-9;
+                black_box(aircraft.derivative(black_box(t), black_box(&x0), &controls).unwrap())
+            })
+        });
+    }
     group.finish();
 }
 
