@@ -237,8 +237,7 @@ impl TableAero {
 
     /// Reference area, chord and span at a morph state.
     pub fn reference_at(&self, morph: &MorphState) -> Result<[f64; 3]> {
-        let c = self.interpolate(morph)?;
-        Ok([c[10], c[11], c[12]])
+        Ok(reference_of(&self.interpolate(morph)?))
     }
 
     /// The coefficient named `name` at a morph state (`CD0` and `Cm0` fall back to the constants).
@@ -274,11 +273,17 @@ impl TableAero {
     }
 }
 
+/// Reference area, chord and span from the interpolated tables of [`NAMES`].
+#[inline]
+fn reference_of(t: &[f64; 13]) -> [f64; 3] {
+    [t[10], t[11], t[12]]
+}
+
 impl AeroModel for TableAero {
     #[inline]
     fn loads(&self, input: &AeroInput) -> Result<AeroLoads> {
         let t = self.interpolate(&input.morph)?;
-        Ok(loads_from_coefficients(input, [t[10], t[11], t[12]], self.coefficients_of(input, &t)))
+        Ok(loads_from_coefficients(input, reference_of(&t), self.coefficients_of(input, &t)))
     }
 }
 
