@@ -243,18 +243,7 @@ fn main() -> Result<()> {
         );
     }
     // Navion.
-    let d = DimensionalDerivatives {
-        x_u: -0.045,
-        x_w: 0.036,
-        z_u: -0.369,
-        z_w: -2.02,
-        m_w: -0.05,
-        m_wdot: -0.0051,
-        m_q: -2.05,
-        u0: 176.0,
-        gravity: 32.2,
-        ..Default::default()
-    };
+    let d = DimensionalDerivatives::navion();
     let modes_navion = modes(&d.a_matrix());
     for (kind, published) in [(ModeKind::ShortPeriod, "−2.51 ± 2.59i"), (ModeKind::Phugoid, "−0.017 ± 0.213i")] {
         let e = modes_navion.iter().find(|m| m.kind == kind).map(|m| m.eigenvalue).unwrap_or_default();

@@ -8,6 +8,7 @@ use crate::trim::Trim;
 use morph_dynamics_core::aero::{AeroInput, AeroModel, Controls, TableAero};
 use morph_dynamics_core::aircraft::{Aircraft, State};
 use morph_dynamics_core::atmosphere::isa;
+use morph_dynamics_core::units::FOOT;
 use nalgebra::{DMatrix, DVector, Vector3};
 
 /// The longitudinal states.
@@ -82,6 +83,25 @@ pub struct DimensionalDerivatives {
 }
 
 impl DimensionalDerivatives {
+    /// The Navion at 176 ft/s and sea level, Nelson, *Flight Stability and Automatic Control*
+    /// (2nd ed.), Example 4.2, converted to SI (the book's derivatives per foot divided by
+    /// [`FOOT`], its 176 ft/s and 32.2 ft/s² multiplied by it; derivatives per second unchanged). The
+    /// book prints the roots −2.51 ± 2.59i (short period) and −0.017 ± 0.213i (phugoid).
+    pub fn navion() -> Self {
+        Self {
+            x_u: -0.045,
+            x_w: 0.036,
+            z_u: -0.369,
+            z_w: -2.02,
+            m_w: -0.05 / FOOT,
+            m_wdot: -0.0051 / FOOT,
+            m_q: -2.05,
+            u0: 176.0 * FOOT,
+            gravity: 32.2 * FOOT,
+            ..Self::default()
+        }
+    }
+
     /// The longitudinal A matrix for $(u, w, q, \theta, h)$:
     /// $$\dot u = X_u u + X_w w + (X_q - w_0) q - g\cos\theta_0\,\theta + X_h h,$$
     /// $$(1 - Z_{\dot w})\dot w = Z_u u + Z_w w + (Z_q + u_0) q - g\sin\theta_0\,\theta + Z_h h,$$

@@ -72,23 +72,12 @@ fn analytic_and_numerical_longitudinal_models_agree() {
 }
 
 /// Nelson, *Flight Stability and Automatic Control* (2nd ed.), Example 4.2, the Navion at 176 ft/s
-/// (imperial units): X_u = −0.045, X_w = 0.036, Z_u = −0.369, Z_w = −2.02, M_w = −0.05,
-/// M_ẇ = −0.0051, M_q = −2.05; printed roots: short period −2.51 ± 2.59i, phugoid −0.017 ± 0.213i
-/// (we get −2.489 ± 2.601i and −0.01705 ± 0.2134i).
+/// ([`DimensionalDerivatives::navion`], in SI): printed roots short period −2.51 ± 2.59i, phugoid
+/// −0.017 ± 0.213i (we get −2.489 ± 2.601i and −0.01705 ± 0.2134i; the roots, per second, do not
+/// depend on the length unit).
 #[test]
 fn navion_longitudinal_modes() {
-    let d = DimensionalDerivatives {
-        x_u: -0.045,
-        x_w: 0.036,
-        z_u: -0.369,
-        z_w: -2.02,
-        m_w: -0.05,
-        m_wdot: -0.0051,
-        m_q: -2.05,
-        u0: 176.0,
-        gravity: 32.2,
-        ..DimensionalDerivatives::default()
-    };
+    let d = DimensionalDerivatives::navion();
     let m = modes(&d.a_matrix());
     let sp = m.iter().find(|x| x.kind == ModeKind::ShortPeriod).unwrap().eigenvalue;
     let ph = m.iter().find(|x| x.kind == ModeKind::Phugoid).unwrap().eigenvalue;
