@@ -3,7 +3,8 @@
 //! (per radian). Reference quantities and point come from the file, as AVL uses them.
 //! `--method panel` runs the source–doublet panel method instead, on closed meshes built from the
 //! sections' `NACA`/`AFILE` shapes (every surface needs a thick section), printing the keys that apply
-//! (it models no control deflections).
+//! (it models no control deflections). Its `CYp` includes the suction on the wing tips' side faces,
+//! which grows with lift and which a lattice of zero thickness does not have.
 //!
 //! ```text
 //! cargo run --release --example avl_case -- FILE.avl [--alpha DEG] [--beta DEG] [--method vlm|panel]
@@ -13,7 +14,7 @@
 
 use morph_dynamics::geometry::{AvlGeometry, Lattice, SurfaceMesh};
 use morph_dynamics::panel::source_doublet::{PanelMethod, PanelOptions};
-use morph_dynamics::panel::{FlowCondition, VlmOptions, VortexLattice};
+use morph_dynamics::panel::{FlowCondition, StabilityDerivatives, VlmOptions, VortexLattice};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -61,7 +62,7 @@ fn run() -> Result<String, String> {
     let (s, d) = model.derivatives(&flow).map_err(|e| e.to_string())?;
     let solve_ms = start.elapsed().as_secs_f64() * 1e3;
     let c = s.total.coefficients;
-    let mut fields: Vec<(String, f64)> = [
+    let mut fields = named(&[
         ("CL", c.lift),
         ("CD", c.drag + geometry.cdp),
         ("CDi", c.drag),
@@ -72,30 +73,8 @@ fn run() -> Result<String, String> {
         ("Cm", c.pitch),
         ("Cn", c.yaw),
         ("e", s.span_efficiency),
-        ("CLa", d.alpha.lift),
-        ("Cma", d.alpha.pitch),
-        ("CYb", d.beta.side),
-        ("Clb", d.beta.roll),
-        ("Cnb", d.beta.yaw),
-        ("CLq", d.pitch_rate.lift),
-        ("Cmq", d.pitch_rate.pitch),
-        ("Clp", d.roll_rate.roll),
-        ("Cnp", d.roll_rate.yaw),
-        ("CYp", d.roll_rate.side),
-        ("Clr", d.yaw_rate.roll),
-        ("Cnr", d.yaw_rate.yaw),
-        ("CYr", d.yaw_rate.side),
-        ("Xnp", d.neutral_point),
-    ]
-    .into_iter()
-    .map(|(k, v)| (k.to_string(), v))
-    .collect();
-    for (name, control) in &d.controls {
-        fields.push((format!("CL_{name}"), control.lift));
-        fields.push((format!("Cm_{name}"), control.pitch));
-        fields.push((format!("Cl_{name}"), control.roll));
-        fields.push((format!("Cn_{name}"), control.yaw));
-    }
+    ]);
+    fields.extend(derivative_fields(&d));
     fields.push(("n_vortices".into(), model.len() as f64));
     fields.push(("solve_ms".into(), solve_ms));
     Ok(json(&fields))
@@ -110,7 +89,7 @@ fn panel(geometry: &AvlGeometry, flow: &FlowCondition, start: Instant) -> Result
     let solve_ms = start.elapsed().as_secs_f64() * 1e3;
     let c = s.total.coefficients;
     let aspect = geometry.reference.span.powi(2) / geometry.reference.area;
-    let fields: Vec<(String, f64)> = [
+    let mut fields = named(&[
         ("CL", c.lift),
         ("CLff", s.trefftz.lift),
         ("CD", s.trefftz.drag + geometry.cdp),
@@ -121,6 +100,17 @@ fn panel(geometry: &AvlGeometry, flow: &FlowCondition, start: Instant) -> Result
         ("Cm", c.pitch),
         ("Cn", c.yaw),
         ("e", s.trefftz.lift.powi(2) / (std::f64::consts::PI * aspect * s.trefftz.drag)),
+    ]);
+    fields.extend(derivative_fields(&d));
+    fields.push(("n_panels".into(), model.len() as f64));
+    fields.push(("solve_ms".into(), solve_ms));
+    Ok(json(&fields))
+}
+
+/// The stability derivatives (per radian, rates per AVL's normalised rates) and the neutral point,
+/// with `CL_`, `Cm_`, `Cl_` and `Cn_` for each control.
+fn derivative_fields(d: &StabilityDerivatives) -> Vec<(String, f64)> {
+    let mut fields = named(&[
         ("CLa", d.alpha.lift),
         ("Cma", d.alpha.pitch),
         ("CYb", d.beta.side),
@@ -130,16 +120,24 @@ fn panel(geometry: &AvlGeometry, flow: &FlowCondition, start: Instant) -> Result
         ("Cmq", d.pitch_rate.pitch),
         ("Clp", d.roll_rate.roll),
         ("Cnp", d.roll_rate.yaw),
+        ("CYp", d.roll_rate.side),
         ("Clr", d.yaw_rate.roll),
         ("Cnr", d.yaw_rate.yaw),
+        ("CYr", d.yaw_rate.side),
         ("Xnp", d.neutral_point),
-        ("n_panels", model.len() as f64),
-        ("solve_ms", solve_ms),
-    ]
-    .into_iter()
-    .map(|(k, v)| (k.to_string(), v))
-    .collect();
-    Ok(json(&fields))
+    ]);
+    for (name, control) in &d.controls {
+        fields.push((format!("CL_{name}"), control.lift));
+        fields.push((format!("Cm_{name}"), control.pitch));
+        fields.push((format!("Cl_{name}"), control.roll));
+        fields.push((format!("Cn_{name}"), control.yaw));
+    }
+    fields
+}
+
+/// Fields with owned names.
+fn named(fields: &[(&str, f64)]) -> Vec<(String, f64)> {
+    fields.iter().map(|&(k, v)| (k.to_string(), v)).collect()
 }
 
 /// One JSON object; non-finite numbers become null.
