@@ -29,7 +29,7 @@ fn row(quantity: &str, reference: &str, ours: String, error: String) {
 }
 
 fn flat_wing(aspect: f64, sweep: f64, nc: usize, ns: usize, spacing: Spacing) -> Result<VortexLattice> {
-    let p = MorphParameters { camber: 0.0, span: aspect, root_chord: 1.0, tip_chord: 1.0, sweep, ..Default::default() };
+    let p = MorphParameters { sweep, ..MorphParameters::rectangular(aspect, 1.0, 0.12) };
     let mut s = LiftingSurface::new(p.wing("wing")?, nc, ns, spacing);
     s.chord_spacing = if nc == 1 { Spacing::Uniform } else { Spacing::Cosine };
     let reference = Reference { area: aspect, chord: 1.0, span: aspect, point: Vector3::zeros() };
@@ -51,14 +51,7 @@ fn main() -> Result<()> {
     let volumes: Vec<f64> = [8, 16, 32]
         .iter()
         .map(|&n| {
-            let p = MorphParameters {
-                thickness: t,
-                camber: 0.0,
-                span: 2.0,
-                root_chord: 1.0,
-                tip_chord: 1.0,
-                ..Default::default()
-            };
+            let p = MorphParameters::rectangular(2.0, 1.0, t);
             SurfaceMesh::closed(&[LiftingSurface::new(p.wing("w").unwrap(), n, 4, Spacing::Cosine)], 10.0)
                 .unwrap()
                 .volume()
@@ -193,14 +186,7 @@ fn main() -> Result<()> {
         );
     }
     for (nc, ns) in [(10, 9), (20, 18), (30, 26)] {
-        let p = MorphParameters {
-            thickness: 0.12,
-            camber: 0.0,
-            span: 10.0,
-            root_chord: 1.0,
-            tip_chord: 1.0,
-            ..Default::default()
-        };
+        let p = MorphParameters::rectangular(10.0, 1.0, 0.12);
         let mesh = SurfaceMesh::closed(&[LiftingSurface::new(p.wing("wing")?, nc, ns, Spacing::Cosine)], 100.0)?;
         let model = PanelMethod::new(
             mesh,
@@ -216,14 +202,7 @@ fn main() -> Result<()> {
         );
     }
     for (label, m) in [("NACA 0012", 0.0), ("NACA 2412", 0.02)] {
-        let p = MorphParameters {
-            thickness: 0.12,
-            camber: m,
-            span: 5.0,
-            root_chord: 1.0,
-            tip_chord: 1.0,
-            ..Default::default()
-        };
+        let p = MorphParameters { camber: m, ..MorphParameters::rectangular(5.0, 1.0, 0.12) };
         let mesh = SurfaceMesh::closed(&[LiftingSurface::new(p.wing("wing")?, 12, 8, Spacing::Cosine)], 50.0)?;
         let model = PanelMethod::new(
             mesh,

@@ -286,14 +286,7 @@ mod tests {
     use approx::assert_relative_eq;
 
     fn rectangular(thickness: f64, nc: usize, ns: usize) -> LiftingSurface {
-        let p = MorphParameters {
-            thickness,
-            camber: 0.0,
-            span: 2.0,
-            root_chord: 1.0,
-            tip_chord: 1.0,
-            ..Default::default()
-        };
+        let p = MorphParameters::rectangular(2.0, 1.0, thickness);
         LiftingSurface::new(p.wing("wing").unwrap(), nc, ns, Spacing::Cosine)
     }
 

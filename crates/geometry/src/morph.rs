@@ -52,6 +52,13 @@ impl Default for MorphParameters {
 }
 
 impl MorphParameters {
+    /// A rectangular, unswept, untwisted wing of symmetric NACA 00xx sections of `thickness`
+    /// (fraction of the chord), the classic validation planform; camber set on it takes the default
+    /// location of maximum camber.
+    pub fn rectangular(span: f64, chord: f64, thickness: f64) -> Self {
+        Self { thickness, camber: 0.0, span, root_chord: chord, tip_chord: chord, ..Self::default() }
+    }
+
     /// The NACA 4-digit section these parameters describe.
     pub fn section(&self) -> Result<Naca4> {
         Naca4::new(self.camber, self.camber_position, self.thickness)
@@ -176,6 +183,15 @@ impl TelescopingWing {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    #[test]
+    fn rectangular_wing() {
+        let p = MorphParameters::rectangular(5.0, 0.5, 0.09);
+        let w = p.wing("wing").unwrap();
+        assert_relative_eq!(w.area(), 2.5, epsilon = 1e-12);
+        assert_relative_eq!(w.aspect_ratio(), 10.0, epsilon = 1e-12);
+        assert_eq!(p.section().unwrap(), Naca4::new(0.0, 0.4, 0.09).unwrap());
+    }
 
     #[test]
     fn default_parameters_give_the_thesis_wing() {

@@ -17,14 +17,7 @@ fn bench(c: &mut Criterion) {
     let reference = Reference { area: 5.0, chord: 1.0, span: 5.0, point: Vector3::new(0.25, 0.0, 0.0) };
     let flow = FlowCondition::new(10.0, 0.05);
     for (nc, ns) in [(16, 15), (24, 21), (32, 31)] {
-        let p = MorphParameters {
-            thickness: 0.12,
-            camber: 0.0,
-            span: 5.0,
-            root_chord: 1.0,
-            tip_chord: 1.0,
-            ..Default::default()
-        };
+        let p = MorphParameters::rectangular(5.0, 1.0, 0.12);
         let mesh = SurfaceMesh::closed(&[LiftingSurface::new(p.wing("wing").unwrap(), nc, ns, Spacing::Cosine)], 50.0)
             .unwrap();
         let n = mesh.panels.len();

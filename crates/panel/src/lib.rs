@@ -9,7 +9,7 @@
 //! use morph_panel::{FlowCondition, VlmOptions, VortexLattice};
 //!
 //! // A flat rectangular wing of aspect ratio 5.
-//! let wing = MorphParameters { camber: 0.0, span: 5.0, root_chord: 1.0, tip_chord: 1.0, ..Default::default() }
+//! let wing = MorphParameters::rectangular(5.0, 1.0, 0.12)
 //!     .wing("wing")?;
 //! let surface = LiftingSurface::new(wing, 6, 16, Spacing::Cosine);
 //! let lattice = Lattice::new(&[surface])?;

@@ -41,15 +41,7 @@ fn sphere_pressure() {
 
 fn wing(section: (f64, f64, f64), nc: usize, ns: usize) -> PanelMethod {
     let (thickness, camber, camber_position) = section;
-    let p = MorphParameters {
-        thickness,
-        camber,
-        camber_position,
-        span: 5.0,
-        root_chord: 1.0,
-        tip_chord: 1.0,
-        ..Default::default()
-    };
+    let p = MorphParameters { camber, camber_position, ..MorphParameters::rectangular(5.0, 1.0, thickness) };
     let surface = LiftingSurface::new(p.wing("wing").unwrap(), nc, ns, Spacing::Cosine);
     let mesh = SurfaceMesh::closed(&[surface], 50.0).unwrap();
     PanelMethod::new(
@@ -84,14 +76,7 @@ fn lift_slope_near_the_vortex_lattice_and_rising_with_thickness() {
     let flow = FlowCondition::new(10.0, alpha);
     let slope = |t: f64| wing((t, 0.0, 0.4), 12, 10).solve(&flow).unwrap().trefftz.lift / alpha;
     let (thin, thick) = (slope(0.04), slope(0.12));
-    let p = MorphParameters {
-        camber: 0.0,
-        thickness: 0.0,
-        span: 5.0,
-        root_chord: 1.0,
-        tip_chord: 1.0,
-        ..Default::default()
-    };
+    let p = MorphParameters::rectangular(5.0, 1.0, 0.0);
     let lattice =
         morph_geometry::Lattice::new(&[LiftingSurface::new(p.wing("w").unwrap(), 12, 10, Spacing::Cosine)]).unwrap();
     let reference = Reference { area: 5.0, chord: 1.0, span: 5.0, point: Vector3::zeros() };
@@ -113,14 +98,7 @@ fn lift_slope_near_the_vortex_lattice_and_rising_with_thickness() {
 #[test]
 fn katz_plotkin_aspect_ratio_ten() {
     let lift = |nc: usize, ns: usize| {
-        let p = MorphParameters {
-            thickness: 0.12,
-            camber: 0.0,
-            span: 10.0,
-            root_chord: 1.0,
-            tip_chord: 1.0,
-            ..Default::default()
-        };
+        let p = MorphParameters::rectangular(10.0, 1.0, 0.12);
         let mesh = SurfaceMesh::closed(&[LiftingSurface::new(p.wing("wing").unwrap(), nc, ns, Spacing::Cosine)], 100.0)
             .unwrap();
         let reference = Reference { area: 10.0, chord: 1.0, span: 10.0, point: Vector3::new(0.25, 0.0, 0.0) };

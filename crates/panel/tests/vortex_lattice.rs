@@ -10,7 +10,7 @@ use morph_panel::{Coefficients, FlowCondition, PanelError, VlmOptions, VortexLat
 use nalgebra::Vector3;
 
 fn flat_wing(aspect: f64, sweep: f64, nc: usize, ns: usize, spacing: Spacing) -> (LiftingSurface, Reference) {
-    let p = MorphParameters { camber: 0.0, span: aspect, root_chord: 1.0, tip_chord: 1.0, sweep, ..Default::default() };
+    let p = MorphParameters { sweep, ..MorphParameters::rectangular(aspect, 1.0, 0.12) };
     let mut s = LiftingSurface::new(p.wing("wing").unwrap(), nc, ns, spacing);
     s.chord_spacing = if nc == 1 { Spacing::Uniform } else { Spacing::Cosine };
     (s, Reference { area: aspect, chord: 1.0, span: aspect, point: Vector3::zeros() })
