@@ -49,9 +49,20 @@ pub struct AeroInput {
     pub velocity: Vector3<f64>,
 }
 
+/// Airspeed and flow angles $(V, \alpha, \beta)$ of a body-axis air velocity $(u, v, w)$:
+/// $\alpha = \operatorname{atan2}(w, u)$ (the slides' "tan α = u/w" is the reciprocal and wrong),
+/// $\beta = \arcsin(v/V)$; an error below 1 µm/s, where the angles mean nothing.
+#[inline]
+pub fn flow_angles(velocity: &Vector3<f64>) -> Result<(f64, f64, f64)> {
+    let airspeed = velocity.norm();
+    if !(airspeed > 1e-6) {
+        return Err(DynamicsError::NoAirspeed { airspeed });
+    }
+    Ok((airspeed, velocity.z.atan2(velocity.x), (velocity.y / airspeed).clamp(-1.0, 1.0).asin()))
+}
+
 impl AeroInput {
-    /// The flow angles of a body-axis air velocity $(u, v, w)$: $\alpha = \operatorname{atan2}(w, u)$
-    /// (the slides' "tan α = u/w" is the reciprocal and wrong), $\beta = \arcsin(v/V)$.
+    /// The input for a body-axis air velocity, its angles from [`flow_angles`].
     #[inline]
     pub fn from_velocity(
         velocity: &Vector3<f64>,
@@ -60,20 +71,8 @@ impl AeroInput {
         controls: Controls,
         morph: MorphState,
     ) -> Result<Self> {
-        let airspeed = velocity.norm();
-        if !(airspeed > 1e-6) {
-            return Err(DynamicsError::NoAirspeed { airspeed });
-        }
-        Ok(Self {
-            airspeed,
-            alpha: velocity.z.atan2(velocity.x),
-            beta: (velocity.y / airspeed).clamp(-1.0, 1.0).asin(),
-            rates,
-            density,
-            controls,
-            morph,
-            velocity: *velocity,
-        })
+        let (airspeed, alpha, beta) = flow_angles(velocity)?;
+        Ok(Self { airspeed, alpha, beta, rates, density, controls, morph, velocity: *velocity })
     }
 
     /// Dynamic pressure, Pa.

@@ -3,12 +3,12 @@
 //! $\mathbf x = (u, v, w, p, q, r, \phi, \theta, \psi, x_N, y_E, z_D)$ and 3-2-1 Euler angles, or
 //! thirteen with a unit quaternion for all-attitude runs.
 
-use crate::aero::{AeroInput, AeroModel, Controls, MorphState};
+use crate::aero::{flow_angles, AeroInput, AeroModel, Controls, MorphState};
 use crate::atmosphere::isa;
 use crate::body::Body;
-use crate::error::{DynamicsError, Result};
+use crate::error::Result;
 use crate::schedule::Schedule;
-use nalgebra::{Matrix3, SVector, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Quaternion, SVector, UnitQuaternion, Vector3, Vector4};
 
 /// The twelve-element state.
 pub type State = SVector<f64, 12>;
@@ -125,15 +125,11 @@ fn direction_cosines((sp, cp): (f64, f64), (st, ct): (f64, f64), (ss, cs): (f64,
 impl<A: AeroModel> Aircraft<A> {
     /// Airspeed, flow angles, altitude and thrust at a state.
     pub fn flight(&self, t: f64, x: &State, controls: &Controls) -> Result<Flight> {
-        let v = Vector3::new(x[0], x[1], x[2]);
-        let airspeed = v.norm();
-        if !(airspeed > 1e-6) {
-            return Err(DynamicsError::NoAirspeed { airspeed });
-        }
+        let (airspeed, alpha, beta) = flow_angles(&Vector3::new(x[0], x[1], x[2]))?;
         Ok(Flight {
             airspeed,
-            alpha: x[2].atan2(x[0]),
-            beta: (x[1] / airspeed).clamp(-1.0, 1.0).asin(),
+            alpha,
+            beta,
             altitude: -x[11],
             thrust: self.propulsion.thrust(controls.throttle, airspeed),
             morph: self.morphing.at(t),
@@ -193,22 +189,24 @@ impl<A: AeroModel> Aircraft<A> {
     pub fn quaternion_derivative(&self, t: f64, x: &QuaternionState, controls: &Controls) -> Result<QuaternionState> {
         let v = Vector3::new(x[0], x[1], x[2]);
         let w = Vector3::new(x[3], x[4], x[5]);
-        let q = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(x[6], x[7], x[8], x[9]));
+        let q = UnitQuaternion::from_quaternion(Quaternion::new(x[6], x[7], x[8], x[9]));
         // q turns body vectors into NED ones.
         let c = q.to_rotation_matrix().matrix().transpose();
         let (vdot, wdot) = self.accelerations(t, &v, &w, &(c * Vector3::z()), -x[12], controls)?;
-        let qdot = q.quaternion() * nalgebra::Quaternion::new(0.0, w.x, w.y, w.z) * 0.5;
-        let position = q * v;
         let mut dx = QuaternionState::zeros();
         dx.fixed_rows_mut::<3>(0).copy_from(&vdot);
         dx.fixed_rows_mut::<3>(3).copy_from(&wdot);
-        dx[6] = qdot.w;
-        dx[7] = qdot.i;
-        dx[8] = qdot.j;
-        dx[9] = qdot.k;
-        dx.fixed_rows_mut::<3>(10).copy_from(&position);
+        dx.fixed_rows_mut::<4>(6).copy_from(&quaternion_rate(&q, &w));
+        dx.fixed_rows_mut::<3>(10).copy_from(&(q * v));
         Ok(dx)
     }
+}
+
+/// $\dot{\mathbf q} = \tfrac12\,\mathbf q\otimes(0, \boldsymbol\omega)$ for an attitude `q` (body to
+/// NED) and body rates `w`, as $(\dot q_0, \dot q_1, \dot q_2, \dot q_3)$, scalar first.
+pub fn quaternion_rate(q: &UnitQuaternion<f64>, w: &Vector3<f64>) -> Vector4<f64> {
+    let r = q.quaternion() * Quaternion::new(0.0, w.x, w.y, w.z) * 0.5;
+    Vector4::new(r.w, r.i, r.j, r.k)
 }
 
 /// The quaternion state equivalent to an Euler-angle state.

@@ -1,6 +1,7 @@
 //! Validation of the equations of motion with moving parts.
 
 use approx::assert_relative_eq;
+use morph_dynamics_core::aircraft::quaternion_rate;
 use morph_dynamics_core::body::{henry_pines_terms, Body, MassState, Motion, Part};
 use morph_dynamics_core::integrate::{dormand_prince, Tolerances};
 use morph_dynamics_core::schedule::{Profile, Schedule};
@@ -112,8 +113,6 @@ fn free_flight(body: &Body, plain: bool, t1: f64) -> (Vec<f64>, Vec<Free>) {
         let zero = Vector3::zeros();
         let (vdot, wdot) =
             if plain { m.plain_accelerations(&v, &w, &zero, &zero)? } else { m.accelerations(&v, &w, &zero, &zero)? };
-        let qdot = q.quaternion() * Quaternion::new(0.0, w.x, w.y, w.z) * 0.5;
-        let position = q * v;
         // Actuator power: the force that moves each driven part, times its velocity relative to the body.
         let motions = body.part_motions(t);
         let accelerations = body.part_accelerations(t, &v, &w, &vdot, &wdot);
@@ -121,11 +120,8 @@ fn free_flight(body: &Body, plain: bool, t1: f64) -> (Vec<f64>, Vec<Free>) {
         let mut dx = Free::zeros();
         dx.fixed_rows_mut::<3>(0).copy_from(&vdot);
         dx.fixed_rows_mut::<3>(3).copy_from(&wdot);
-        dx[6] = qdot.w;
-        dx[7] = qdot.i;
-        dx[8] = qdot.j;
-        dx[9] = qdot.k;
-        dx.fixed_rows_mut::<3>(10).copy_from(&position);
+        dx.fixed_rows_mut::<4>(6).copy_from(&quaternion_rate(&q, &w));
+        dx.fixed_rows_mut::<3>(10).copy_from(&(q * v));
         dx[13] = power;
         Ok(dx)
     };
