@@ -17,6 +17,8 @@ use morph_dynamics::panel::source_doublet::{PanelMethod, PanelOptions};
 use morph_dynamics::panel::{FlowCondition, StabilityDerivatives, VlmOptions, VortexLattice};
 use std::path::PathBuf;
 use std::process::ExitCode;
+
+mod common;
 use std::time::Instant;
 
 struct Arguments {
@@ -150,14 +152,5 @@ fn json(fields: &[(String, f64)]) -> String {
 }
 
 fn main() -> ExitCode {
-    match run() {
-        Ok(json) => {
-            println!("{json}");
-            ExitCode::SUCCESS
-        }
-        Err(message) => {
-            eprintln!("avl_case: {message}");
-            ExitCode::from(2)
-        }
-    }
+    common::print_json("avl_case", run())
 }

@@ -13,6 +13,8 @@ use nalgebra::{Complex, DMatrix, DVector};
 use serde_json::Value;
 use std::process::ExitCode;
 
+mod common;
+
 fn numbers(value: &Value, what: &str) -> Result<Vec<f64>, String> {
     value
         .as_array()
@@ -68,14 +70,5 @@ fn run() -> Result<String, String> {
 }
 
 fn main() -> ExitCode {
-    match run() {
-        Ok(json) => {
-            println!("{json}");
-            ExitCode::SUCCESS
-        }
-        Err(message) => {
-            eprintln!("place_poles: {message}");
-            ExitCode::from(2)
-        }
-    }
+    common::print_json("place_poles", run())
 }

@@ -10,6 +10,8 @@ use morph_dynamics::panel::source_doublet::{PanelMethod, PanelOptions};
 use morph_dynamics::panel::FlowCondition;
 use nalgebra::Vector3;
 
+mod common;
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     for (rings, sectors) in [(8, 16), (16, 32), (32, 64)] {
         let mesh = SurfaceMesh::sphere(1.0, rings, sectors)?;
@@ -17,13 +19,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let model = PanelMethod::new(mesh, reference, PanelOptions::default())?;
         // The freestream along the polar axis, so the grid's poles are the stagnation points.
         let solution = model.solve(&FlowCondition::new(1.0, std::f64::consts::FRAC_PI_2))?;
-        let error = model
-            .mesh()
-            .panels
-            .iter()
-            .zip(&solution.cp)
-            .map(|(p, cp)| (cp - (1.0 - 2.25 * p.centroid.normalize().cross(&Vector3::z()).norm_squared())).abs())
-            .fold(0.0, f64::max);
+        let error = common::sphere_cp_error(&model, &solution.cp);
         println!("{{\"panels\": {}, \"max_abs_cp_error\": {error:.6}}}", model.len());
     }
     Ok(())

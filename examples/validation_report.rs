@@ -22,6 +22,8 @@ use nalgebra::Vector3;
 use std::error::Error;
 use std::f64::consts::PI;
 
+mod common;
+
 type Result<T> = std::result::Result<T, Box<dyn Error>>;
 
 fn row(quantity: &str, reference: &str, ours: String, error: String) {
@@ -171,13 +173,7 @@ fn main() -> Result<()> {
             PanelOptions::default(),
         )?;
         let s = model.solve(&FlowCondition::new(1.0, PI / 2.0))?;
-        let error = model
-            .mesh()
-            .panels
-            .iter()
-            .zip(&s.cp)
-            .map(|(p, cp)| (cp - (1.0 - 2.25 * p.centroid.normalize().cross(&Vector3::z()).norm_squared())).abs())
-            .fold(0.0, f64::max);
+        let error = common::sphere_cp_error(&model, &s.cp);
         row(
             &format!("sphere, {} panels: max |ΔC_p|", model.len()),
             "1 − (9/4) sin²θ (potential flow)",

@@ -1,9 +1,13 @@
-//! Helpers shared by the examples: the output folder and line plots written as PNG.
+//! Helpers shared by the examples: the output folder, the JSON command-line convention, the
+//! sphere's closed form, and line plots written as PNG.
 
 #![allow(dead_code)]
 
+use morph_dynamics::panel::PanelMethod;
+use nalgebra::Vector3;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
+use std::process::ExitCode;
 
 /// `--out DIR` if given, else `target/<example>/`; created if missing.
 pub fn output_folder(example: &str) -> std::io::Result<PathBuf> {
@@ -15,6 +19,27 @@ pub fn output_folder(example: &str) -> std::io::Result<PathBuf> {
         .map_or_else(|| PathBuf::from("target").join(example), PathBuf::from);
     std::fs::create_dir_all(&out)?;
     Ok(out)
+}
+
+/// Prints the JSON a command-line example made, or its error on stderr with exit code 2.
+pub fn print_json(example: &str, result: Result<String, String>) -> ExitCode {
+    match result {
+        Ok(json) => {
+            println!("{json}");
+            ExitCode::SUCCESS
+        }
+        Err(message) => {
+            eprintln!("{example}: {message}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// The largest |C_p − (1 − 9/4 sin²θ)| over a unit sphere's panels with the freestream along z
+/// (θ from the z axis): the potential-flow solution the panel method should reproduce.
+pub fn sphere_cp_error(model: &PanelMethod, cp: &[f64]) -> f64 {
+    let exact = |centroid: &Vector3<f64>| 1.0 - 2.25 * centroid.normalize().cross(&Vector3::z()).norm_squared();
+    model.mesh().panels.iter().zip(cp).map(|(p, cp)| (cp - exact(&p.centroid)).abs()).fold(0.0, f64::max)
 }
 
 /// One line of a plot.
