@@ -190,6 +190,9 @@ where
             return Err(DynamicsError::StepTooSmall { time: t, step: h });
         }
         let mut k = [fx; 7];
+        // The last stage is taken at the fifth-order solution (first same as last), so its state
+        // is the step's result.
+        let mut next = x;
         for s in 1..7 {
             let mut xs = x;
             for (j, kj) in k.iter().enumerate().take(s) {
@@ -202,10 +205,7 @@ where
                 k[s] = SVector::repeat(f64::NAN);
                 break;
             }
-        }
-        let mut next = x;
-        for (j, kj) in k.iter().enumerate().take(6) {
-            next += kj * (A[6][j] * h);
+            next = xs;
         }
         let mut error = SVector::<f64, N>::zeros();
         for (j, kj) in k.iter().enumerate() {
