@@ -8,9 +8,9 @@ use morph_dynamics::control::longitudinal::linearize_longitudinal;
 use morph_dynamics::control::modes::modes;
 use morph_dynamics::control::trim::{trim, TrimBounds, TrimTarget};
 use morph_dynamics::database::{self, DatabaseOptions};
-use morph_dynamics::dynamics::aero::MorphState;
-use morph_dynamics::dynamics::aircraft::Morphing;
 use morph_dynamics::dynamics::mav::{ThesisMav, CRUISE_ALTITUDE, CRUISE_SPEED};
+use morph_dynamics::dynamics::morph::MorphState;
+use morph_dynamics::dynamics::morph::Morphing;
 use morph_dynamics::geometry::AvlGeometry;
 use morph_dynamics::panel::{FlowCondition, VlmOptions, VortexLattice};
 use std::hint::black_box;
@@ -29,16 +29,16 @@ fn bench(c: &mut Criterion) {
         })
     });
     let mav = ThesisMav::default();
-    let (sweeps, spans) = database::thesis_grid();
+    let grid = database::thesis_grid();
     group.bench_function("thesis_database_77", |b| {
-        b.iter(|| black_box(database::build(&mav, &sweeps, &spans, &DatabaseOptions::default(), &|_, _| {}).unwrap()))
+        b.iter(|| black_box(database::build(&mav, &grid, &DatabaseOptions::default(), &|_, _| {}).unwrap()))
     });
-    let tables = database::build(&mav, &sweeps, &spans, &DatabaseOptions::default(), &|_, _| {}).unwrap();
+    let tables = database::build(&mav, &grid, &DatabaseOptions::default(), &|_, _| {}).unwrap();
     let aero = mav.aero().unwrap().with_tables(tables).unwrap();
     let target = TrimTarget { airspeed: CRUISE_SPEED, altitude: CRUISE_ALTITUDE, flight_path_angle: 0.0, time: 0.0 };
     group.bench_function("trim_linearise_modes", |b| {
         b.iter(|| {
-            let state = MorphState { sweep: 15f64.to_radians(), span: 0.5 };
+            let state = MorphState::from([15f64.to_radians(), 0.5]);
             let mut aircraft = mav.aircraft(Morphing::fixed(state).unwrap()).unwrap();
             aircraft.aero = aero.clone();
             let t = trim(&aircraft, &target, &TrimBounds::default()).unwrap();

@@ -10,15 +10,17 @@
 mod common;
 
 use common::{line_plot, output_folder, Series};
-use morph_dynamics::dynamics::aero::{Controls, LateralDerivatives, TableAero};
-use morph_dynamics::dynamics::aircraft::{Morphing, Propulsion};
+use morph_dynamics::dynamics::aero::{Controls, TableAero};
+use morph_dynamics::dynamics::aircraft::Propulsion;
 use morph_dynamics::dynamics::atmosphere::isa;
 use morph_dynamics::dynamics::body::{Body, Motion, Part};
+use morph_dynamics::dynamics::coefficient::{Coefficient, Load, Variable};
 use morph_dynamics::dynamics::history::TimeHistory;
 use morph_dynamics::dynamics::integrate::rk4;
 use morph_dynamics::dynamics::longitudinal::{Longitudinal, LongitudinalState};
+use morph_dynamics::dynamics::morph::Morphing;
 use morph_dynamics::dynamics::schedule::{Profile, Schedule};
-use morph_dynamics::dynamics::table::CoefficientTables;
+use morph_dynamics::dynamics::table::{CoefficientTables, Grid};
 use morph_dynamics::dynamics::units::STANDARD_GRAVITY;
 use morph_dynamics::geometry::{
     Layout, LiftingSurface, MorphParameters, Naca4, Reference, Section, Spacing, SurfaceMesh, Wing,
@@ -87,33 +89,25 @@ fn main() -> Result<()> {
     // A longitudinal shape change on the cambered aircraft: two 0.1 kg masses slide 0.15 m fore and
     // aft from t = 2 s to 5 s (the centre of gravity stays put), raising I_yy.
     let (s, d, reference, alpha_trim, speed) = cambered.ok_or("no cambered case")?;
-    let constant = |v: f64| vec![v; 4];
-    let mut tables = CoefficientTables::new(vec![0.0, 1.0], vec![0.0, 1.0])?;
+    // The aircraft does not morph: no grid axes, every coefficient a constant.
+    let tables = CoefficientTables::new(Grid::new(Vec::new())?);
     let cd0 = 0.02;
-    for (name, value) in [
-        ("CL0", s.trefftz.lift),
-        ("CL_alpha", d.alpha.lift),
-        ("CL_q", d.pitch_rate.lift),
-        ("CL_delta_e", 0.0),
+    let c = Coefficient::of;
+    let constants = [
+        (c(Load::Lift, Variable::Constant), s.trefftz.lift),
+        (c(Load::Lift, Variable::Alpha), d.alpha.lift),
+        (c(Load::Lift, Variable::PitchRate), d.pitch_rate.lift),
+        (c(Load::Drag, Variable::Constant), cd0),
         (
-            "CD_alpha",
+            c(Load::Drag, Variable::Alpha),
             2.0 * (s.trefftz.lift + d.alpha.lift * alpha_trim) * d.alpha.lift
                 / (std::f64::consts::PI * reference.span.powi(2) / reference.area * 0.9),
         ),
-        ("Cm0", s.total.coefficients.pitch),
-        ("Cm_alpha", d.alpha.pitch),
-        ("Cm_q", d.pitch_rate.pitch),
-        ("Cm_delta_e", 0.0),
-    ] {
-        tables.insert(name, constant(value))?;
-    }
-    let aero = TableAero::new(
-        tables,
-        cd0,
-        0.0,
-        [reference.area, reference.chord, reference.span],
-        LateralDerivatives::default(),
-    )?;
+        (c(Load::Pitch, Variable::Constant), s.total.coefficients.pitch),
+        (c(Load::Pitch, Variable::Alpha), d.alpha.pitch),
+        (c(Load::Pitch, Variable::PitchRate), d.pitch_rate.pitch),
+    ];
+    let aero = TableAero::new(tables, [reference.area, reference.chord, reference.span], &constants)?;
     let drag = 0.5 * rho * speed * speed * reference.area * (cd0 + 0.01);
     let propulsion = Propulsion { static_thrust: drag, thrust_per_speed: 0.0 };
     let body = |moving: bool| -> Result<Body> {

@@ -19,11 +19,13 @@ mod common;
 
 use common::{line_plot, output_folder, Series};
 use morph_dynamics::control::trim::{trim, TrimBounds, TrimTarget};
-use morph_dynamics::dynamics::aero::{AeroInput, AeroLoads, AeroModel, Controls, MorphState, TableAero};
-use morph_dynamics::dynamics::aircraft::{Aircraft, InertiaModel, Morphing};
+use morph_dynamics::dynamics::aero::{AeroInput, AeroLoads, AeroModel, Controls, TableAero};
+use morph_dynamics::dynamics::aircraft::{Aircraft, InertiaModel};
 use morph_dynamics::dynamics::history::TimeHistory;
 use morph_dynamics::dynamics::integrate::rk4;
 use morph_dynamics::dynamics::mav::{ThesisMav, CRUISE_ALTITUDE, CRUISE_SPEED};
+use morph_dynamics::dynamics::morph::MorphState;
+use morph_dynamics::dynamics::morph::Morphing;
 use morph_dynamics::dynamics::roll::{
     dimensional_roll_damping, roll_damping_coefficient, span_rate_damping, RollModel,
 };
@@ -104,7 +106,7 @@ fn main() -> Result<()> {
     // A longer right wing lifts more on the right: it rolls the aircraft left (negative).
     let l_dy = (cl_extended - cl_base) * q * r.area * r.span / dy;
     let l_p = dimensional_roll_damping(clp, q, r.area, r.span, CRUISE_SPEED);
-    let inertia = mav.body(&Morphing::fixed(MorphState::default())?)?.mass_state(0.0).inertia[(0, 0)];
+    let inertia = mav.body(&Morphing::fixed(MorphState::from([0.0, 0.0]))?)?.mass_state(0.0).inertia[(0, 0)];
     let (section, y0, duration) = (mav.tip_section_mass, mav.semispan - 0.5 * mav.extension, 0.5);
     let rate = dy / duration;
     let span_model = RollModel::span(inertia, l_dy, dy, l_p, section, y0, rate)?;
@@ -190,8 +192,8 @@ impl AeroModel for AsymmetricSpan {
 fn six_dof(out: &std::path::Path, mav: &ThesisMav, cl_per_metre: f64, duration: f64) -> Result<()> {
     let still = Schedule::constant(0.0)?;
     let right = Schedule::ramp(0.0, 1.0, 0.0, duration)?;
-    let conventional = mav.aircraft(Morphing::fixed(MorphState::default())?)?;
-    let [area, _, span] = mav.reference(&MorphState::default());
+    let conventional = mav.aircraft(Morphing::fixed(MorphState::from([0.0, 0.0]))?)?;
+    let [area, _, span] = mav.reference(&MorphState::from([0.0, 0.0]));
     let morphing_aircraft = Aircraft {
         body: mav.asymmetric_body(still, right, still)?,
         aero: AsymmetricSpan {

@@ -33,11 +33,14 @@ use morph_dynamics::control::sas::{AltitudeHold, OnlineAltitudeHold, ScheduledAl
 use morph_dynamics::control::six_dof::{linearize_six_dof, Positions};
 use morph_dynamics::control::trim::{trim, Trim, TrimBounds, TrimTarget};
 use morph_dynamics::database::{self, DatabaseOptions};
-use morph_dynamics::dynamics::aero::{Controls, MorphState, TableAero};
-use morph_dynamics::dynamics::aircraft::{Aircraft, Morphing, State};
+use morph_dynamics::dynamics::aero::{Controls, TableAero};
+use morph_dynamics::dynamics::aircraft::{Aircraft, State};
+use morph_dynamics::dynamics::coefficient::{Coefficient, Load, Variable};
 use morph_dynamics::dynamics::history::TimeHistory;
 use morph_dynamics::dynamics::integrate::{rk4, Trajectory};
 use morph_dynamics::dynamics::mav::{ThesisMav, CRUISE_ALTITUDE, CRUISE_SPEED};
+use morph_dynamics::dynamics::morph::MorphState;
+use morph_dynamics::dynamics::morph::Morphing;
 use morph_dynamics::dynamics::schedule::Schedule;
 use morph_dynamics::dynamics::table::{Bounds, CoefficientTables};
 use morph_dynamics::nalgebra::{Complex, DMatrix, DVector};
@@ -46,8 +49,17 @@ use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;
 
-const THESIS_COEFFICIENTS: [&str; 8] =
-    ["CL0", "CL_alpha", "CL_q", "CL_delta_e", "CD_alpha", "Cm_alpha", "Cm_q", "Cm_delta_e"];
+/// The coefficients of the thesis's Tables 2.2–2.9 (the elevator is control 0 of both tables).
+const THESIS_COEFFICIENTS: [Coefficient; 8] = [
+    Coefficient::of(Load::Lift, Variable::Constant),
+    Coefficient::of(Load::Lift, Variable::Alpha),
+    Coefficient::of(Load::Lift, Variable::PitchRate),
+    Coefficient::of(Load::Lift, Variable::Control(0)),
+    Coefficient::of(Load::Drag, Variable::Alpha),
+    Coefficient::of(Load::Pitch, Variable::Alpha),
+    Coefficient::of(Load::Pitch, Variable::PitchRate),
+    Coefficient::of(Load::Pitch, Variable::Control(0)),
+];
 const DURATIONS: [f64; 5] = [2.0, 4.0, 9.0, 18.0, 36.0];
 const MORPH_START: f64 = 11.0;
 const RUN_TIME: f64 = 200.0;
@@ -65,28 +77,32 @@ fn main() -> Result<()> {
     let mav = ThesisMav::default();
 
     // 1. The database.
-    let (sweeps, spans) = database::thesis_grid();
-    let bar = common::progress_bar((sweeps.len() * spans.len()) as u64, "database");
+    let grid = database::thesis_grid();
+    let bar = common::progress_bar(grid.node_count() as u64, "database");
     let progress = |_done: usize, _total: usize| bar.inc(1);
-    let ours = database::build(&mav, &sweeps, &spans, &DatabaseOptions::default(), &progress)?;
+    let ours = database::build(&mav, &grid, &DatabaseOptions::default(), &progress)?;
     bar.finish_and_clear();
     let provenance = "Longitudinal coefficients of the thesis MAV over its morph grid, computed by morph-panel's vortex lattice\n\
                       (example thesis_study; lattice 8 x 16 per wing half, 4 x 6 on the tails; about each configuration's cg,\n\
                       linearised at alpha = 2 deg; reference: the wing's own area, chord and span). Per radian; q per qc/2V.";
-    std::fs::write(out.join("database.csv"), ours.to_thesis_csv(provenance))?;
+    std::fs::write(out.join("database.csv"), ours.to_thesis_csv(provenance)?)?;
     let surfaces = CoefficientTables::thesis();
     write_comparison(&out, &ours, &surfaces)?;
 
     // 2. Trim, linearisation and modes of the end configurations.
     let aero = |tables: &CoefficientTables| -> Result<TableAero> {
         let a = mav.aero()?;
-        Ok(if tables.has("CD0") { a.with_tables(tables.clone())? } else { a })
+        Ok(if tables.has(&Coefficient::of(Load::Drag, Variable::Constant)) {
+            a.with_tables(tables.clone())?
+        } else {
+            a
+        })
     };
     let (ours_aero, surfaces_aero) = (aero(&ours)?, aero(&surfaces)?);
     let mut modes_csv = String::from("aero,sweep_deg,span_pct,alpha_trim_deg,delta_e_trim_deg,throttle_trim,mode,re,im,wn_radps,zeta,period_s,t_half_or_double_s\n");
     for (name, table) in [("vlm", &ours_aero), ("surfaces", &surfaces_aero)] {
         for (sweep_deg, span) in [(0.0, 0.0), (0.0, 1.0), (FULL_SWEEP_DEG, 0.0), (FULL_SWEEP_DEG, 1.0)] {
-            let state = MorphState { sweep: f64::to_radians(sweep_deg), span };
+            let state = ThesisMav::morph(f64::to_radians(sweep_deg), span);
             let aircraft = with_aero(&mav, Morphing::fixed(state)?, table.clone())?;
             let t = trim(&aircraft, &cruise(0.0), &TrimBounds::default())?;
             let mut every = modes(&linearize_longitudinal(&aircraft, &t, 0.0)?.a)?;
@@ -127,7 +143,7 @@ fn main() -> Result<()> {
             let morphing = morph(sweep_to, span_to, duration)?;
             let aircraft = with_aero(&mav, morphing, table.clone())?;
             let initial = trim(&aircraft, &cruise(0.0), &TrimBounds::default())?;
-            let (history, run) = fly_with_states(&mav, &aircraft, &initial.state, &|_, _| initial.controls)?;
+            let (history, run) = fly_with_states(&mav, &aircraft, &initial.state, &|_, _| Ok(initial.controls))?;
             history.write_csv(&out.join(format!("{kind}_T{duration:.0}.csv")))?;
             let started = Instant::now();
             let a = along_trajectory(&aircraft, &run.times, &run.states, &|_, _| initial.controls)?;
@@ -188,7 +204,7 @@ fn main() -> Result<()> {
         let mut runs = Vec::new();
         for (when, engage) in [("before", 0.0), ("after", end), ("during", MORPH_START)] {
             let sas = AltitudeHold::design(&aircraft, &target, end, &poles, Method::BassGura, engage)?;
-            let history = fly(&mav, &aircraft, &initial.state, &|t, x| sas.controls(t, x, &initial.controls))?;
+            let history = fly(&mav, &aircraft, &initial.state, &|t, x| Ok(sas.controls(t, x, &initial.controls)))?;
             history.write_csv(&out.join(format!("sas_{kind}_{when}.csv")))?;
             let h = history.channel("h_m").unwrap_or_default();
             let excursion = h.iter().map(|x| (x - CRUISE_ALTITUDE).abs()).fold(0.0, f64::max);
@@ -201,13 +217,13 @@ fn main() -> Result<()> {
         let fixed = AltitudeHold::design(&aircraft, &target, end, &poles, Method::BassGura, MORPH_START)?;
         let mut compared = Vec::new();
         let online = OnlineAltitudeHold::new(&aircraft, &scheduled, &sas_targets, Method::BassGura, 0.1)?;
-        let fixed_law = |t: f64, x: &State| fixed.controls(t, x, &initial.controls);
+        let fixed_law = |t: f64, x: &State| Ok(fixed.controls(t, x, &initial.controls));
         let scheduled_law = |t: f64, x: &State| scheduled.controls(t, x, aircraft.morphing.at(t), &initial.controls);
         let online_law = |t: f64, x: &State| online.controls(t, x, &initial.controls);
         let laws: [(&str, &ControlLaw); 3] =
             [("fixed", &fixed_law), ("scheduled", &scheduled_law), ("online", &online_law)];
         let started = Instant::now();
-        fly(&mav, &aircraft, &initial.state, &|_, _| initial.controls)?;
+        fly(&mav, &aircraft, &initial.state, &|_, _| Ok(initial.controls))?;
         let uncontrolled = started.elapsed().as_secs_f64();
         for (design, law) in laws {
             let started = Instant::now();
@@ -291,7 +307,7 @@ fn morph(sweep_to: f64, span_to: f64, duration: f64) -> Result<Morphing> {
             Schedule::ramp(0.0, to, MORPH_START, MORPH_START + duration)
         }
     };
-    Ok(Morphing { sweep: schedule(sweep_to)?, span: schedule(span_to)? })
+    Ok(Morphing::from([schedule(sweep_to)?, schedule(span_to)?]))
 }
 
 fn with_aero(
@@ -303,19 +319,19 @@ fn with_aero(
 }
 
 /// A control law: the controls at a time and state.
-type ControlLaw<'a> = dyn Fn(f64, &State) -> Controls + 'a;
+type ControlLaw<'a> = dyn Fn(f64, &State) -> morph_dynamics::dynamics::Result<Controls> + 'a;
 
 /// The altitude hold designed at every point of the database's morph grid (each shape trimmed
 /// at cruise, its own short period kept), engaged at `engage`.
 fn scheduled_sas(mav: &ThesisMav, table: &TableAero, engage: f64) -> Result<ScheduledAltitudeHold> {
-    let (sweeps, spans) = database::thesis_grid();
+    let grid = database::thesis_grid();
     let design = |s: MorphState| -> morph_dynamics::control::Result<AltitudeHold> {
         let a = with_aero(mav, Morphing::fixed(s)?, table.clone())?;
         let t = trim(&a, &cruise(0.0), &TrimBounds::default())?;
         let poles = sas_poles(&a, &t, 0.0)?;
         AltitudeHold::design(&a, &t, 0.0, &poles, Method::BassGura, engage)
     };
-    Ok(ScheduledAltitudeHold::design(&sweeps, &spans, engage, &design)?)
+    Ok(ScheduledAltitudeHold::design(&grid, engage, &design)?)
 }
 
 /// `sas_gains_grid.csv`: at every grid point the scheduled design's gain and the closed-loop
@@ -323,12 +339,12 @@ fn scheduled_sas(mav: &ThesisMav, table: &TableAero, engage: f64) -> Result<Sche
 /// the baseline shape, 0° and 0 %).
 fn write_gain_grid(out: &Path, mav: &ThesisMav, table: &TableAero, scheduled: &ScheduledAltitudeHold) -> Result<()> {
     let mut csv = String::from("sweep_deg,span_pct,design,k_u,k_w,k_q,k_theta,k_h,re,im\n");
-    let (sweeps, spans) = scheduled.grid();
-    let fixed = scheduled.at_node(0, 0).ok_or("empty grid")?.gain.clone();
-    for (i, &sweep) in sweeps.iter().enumerate() {
-        for (j, &span) in spans.iter().enumerate() {
-            let node = scheduled.at_node(i, j).ok_or("grid point")?;
-            let a = with_aero(mav, Morphing::fixed(MorphState { sweep, span })?, table.clone())?;
+    let [sweeps, spans] = scheduled.grid().axes() else { return Err("a two-parameter grid".into()) };
+    let fixed = scheduled.at_node(&[0, 0]).ok_or("empty grid")?.gain.clone();
+    for (i, &sweep) in sweeps.values().iter().enumerate() {
+        for (j, &span) in spans.values().iter().enumerate() {
+            let node = scheduled.at_node(&[i, j]).ok_or("grid point")?;
+            let a = with_aero(mav, Morphing::fixed(MorphState::from([sweep, span]))?, table.clone())?;
             let model = linearize_longitudinal(&a, &node.target, 0.0)?;
             let b = model.input_column("elevator")?;
             for (design, gain) in [("scheduled", &node.gain), ("fixed", &fixed)] {
@@ -374,12 +390,7 @@ fn sas_targets(model: &StateSpace) -> morph_dynamics::control::Result<Vec<Comple
 }
 
 /// A 200 s run at 100 Hz (fixed-step RK4), recorded at 10 Hz in the study's channels.
-fn fly(
-    mav: &ThesisMav,
-    aircraft: &Aircraft<TableAero>,
-    x0: &State,
-    law: &dyn Fn(f64, &State) -> Controls,
-) -> Result<TimeHistory> {
+fn fly(mav: &ThesisMav, aircraft: &Aircraft<TableAero>, x0: &State, law: &ControlLaw) -> Result<TimeHistory> {
     Ok(fly_with_states(mav, aircraft, x0, law)?.0)
 }
 
@@ -388,12 +399,12 @@ fn fly_with_states(
     mav: &ThesisMav,
     aircraft: &Aircraft<TableAero>,
     x0: &State,
-    law: &dyn Fn(f64, &State) -> Controls,
+    law: &ControlLaw,
 ) -> Result<(TimeHistory, Trajectory<12>)> {
-    let run = rk4(|t, x| aircraft.derivative(t, x, &law(t, x)), 0.0, *x0, RUN_TIME, STEP, 10)?;
+    let run = rk4(|t, x| aircraft.derivative(t, x, &law(t, x)?), 0.0, *x0, RUN_TIME, STEP, 10)?;
     let mut history = TimeHistory::new(&CHANNELS);
     for (t, x) in run.times.iter().zip(&run.states) {
-        let controls = law(*t, x);
+        let controls = law(*t, x)?;
         let f = aircraft.flight(*t, x, &controls)?;
         let span = mav.reference(&f.morph)[2];
         history.push(vec![
@@ -405,7 +416,7 @@ fn fly_with_states(
             x[7],
             controls.elevator,
             f.thrust,
-            f.morph.sweep,
+            f.morph[0],
             span,
         ])?;
     }
@@ -519,11 +530,11 @@ fn lateral_modes_of(aircraft: &Aircraft<TableAero>, trim: &Trim) -> Result<Vec<M
 
 /// `modes_grid.csv`: every longitudinal and lateral mode at every point of the morph grid.
 fn write_grid_modes(out: &Path, mav: &ThesisMav, table: &TableAero) -> Result<()> {
-    let (sweeps, spans) = database::thesis_grid();
     let mut csv = String::from("sweep_deg,span_pct,mode,re,im,wn_radps,zeta\n");
-    for &sweep in &sweeps {
-        for &span in &spans {
-            let aircraft = with_aero(mav, Morphing::fixed(MorphState { sweep, span })?, table.clone())?;
+    for shape in database::thesis_grid().node_states() {
+        let (sweep, span) = ThesisMav::parameters(&shape)?;
+        {
+            let aircraft = with_aero(mav, Morphing::fixed(shape)?, table.clone())?;
             let t = trim(&aircraft, &cruise(0.0), &TrimBounds::default())?;
             let mut every = modes(&linearize_longitudinal(&aircraft, &t, 0.0)?.a)?;
             every.extend(lateral_modes_of(&aircraft, &t)?);
@@ -600,7 +611,7 @@ fn lateral_study(out: &Path, mav: &ThesisMav, table: &TableAero, summary: &mut S
     };
     for (sweep_deg, span) in [(0.0, 0.0), (0.0, 1.0), (FULL_SWEEP_DEG, 0.0), (FULL_SWEEP_DEG, 1.0)] {
         let aircraft =
-            with_aero(mav, Morphing::fixed(MorphState { sweep: f64::to_radians(sweep_deg), span })?, table.clone())?;
+            with_aero(mav, Morphing::fixed(ThesisMav::morph(f64::to_radians(sweep_deg), span))?, table.clone())?;
         let t = trim(&aircraft, &cruise(0.0), &TrimBounds::default())?;
         let hold = LateralHold::design(&aircraft, &t, 0.0, &weights, 0.0)?;
         let k = &hold.gain;
@@ -681,21 +692,21 @@ fn lateral_study(out: &Path, mav: &ThesisMav, table: &TableAero, summary: &mut S
     let aircraft = with_aero(mav, morph(0.0, 1.0, 9.0)?, table.clone())?;
     let initial = trim(&aircraft, &cruise(0.0), &TrimBounds::default())?;
     let fixed = LateralHold::design(&aircraft, &initial, 0.0, &weights, 0.0)?;
-    let (sweeps, spans) = database::thesis_grid();
+    let grid = database::thesis_grid();
     let design = |state: MorphState| -> morph_dynamics::control::Result<LateralHold> {
         let a = with_aero(mav, Morphing::fixed(state)?, table.clone())?;
         let t = trim(&a, &cruise(0.0), &TrimBounds::default())?;
         LateralHold::design(&a, &t, 0.0, &weights, 0.0)
     };
-    let scheduled = ScheduledLateralHold::design(&sweeps, &spans, 0.0, &design)?;
-    let fixed_law = |time: f64, x: &State| fixed.controls(time, x, &initial.controls);
+    let scheduled = ScheduledLateralHold::design(&grid, 0.0, &design)?;
+    let fixed_law = |time: f64, x: &State| Ok(fixed.controls(time, x, &initial.controls));
     let scheduled_law =
         |time: f64, x: &State| scheduled.controls(time, x, aircraft.morphing.at(time), &initial, &initial.controls);
     let laws: [(&str, &ControlLaw); 2] = [("fixed", &fixed_law), ("scheduled", &scheduled_law)];
     for (name, law) in laws {
         // Level flight at the trim until the morph starts: the run begins there, disturbed.
         let run = rk4(
-            |time, x| aircraft.derivative(time, x, &law(time, x)),
+            |time, x| aircraft.derivative(time, x, &law(time, x)?),
             MORPH_START,
             disturb(&initial.state),
             MORPH_START + 30.0,
@@ -705,7 +716,7 @@ fn lateral_study(out: &Path, mav: &ThesisMav, table: &TableAero, summary: &mut S
         let mut csv = String::from("t_s,phi_rad,v_mps,p_radps,r_radps,aileron_rad,rudder_rad,span\n");
         let mut settle = MORPH_START;
         for (time, x) in run.times.iter().zip(&run.states) {
-            let c = law(*time, x);
+            let c = law(*time, x)?;
             let _ = writeln!(
                 csv,
                 "{time:.2},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.4}",
@@ -715,7 +726,7 @@ fn lateral_study(out: &Path, mav: &ThesisMav, table: &TableAero, summary: &mut S
                 x[5],
                 c.aileron,
                 c.rudder,
-                aircraft.morphing.at(*time).span
+                aircraft.morphing.at(*time)[ThesisMav::SPAN]
             );
             if x[6].abs() > 1f64.to_radians() {
                 settle = *time;
@@ -781,11 +792,11 @@ fn describe(name: &str) -> (&'static str, String) {
         "CL0" => ("C_L0", "–"),
         "CL_alpha" => ("C_Lα", "1/rad"),
         "CL_q" => ("C_Lq", "per q c/2V"),
-        "CL_delta_e" => ("C_Lδe", "1/rad"),
+        "CL_delta_elevator" => ("C_Lδe", "1/rad"),
         "CD_alpha" => ("C_Dα", "1/rad"),
         "Cm_alpha" => ("C_mα", "1/rad"),
         "Cm_q" => ("C_mq", "per q c/2V"),
-        "Cm_delta_e" => ("C_mδe", "1/rad"),
+        "Cm_delta_elevator" => ("C_mδe", "1/rad"),
         _ => ("coefficient", "–"),
     };
     (symbol, format!("{symbol} ({unit})"))
@@ -794,11 +805,14 @@ fn describe(name: &str) -> (&'static str, String) {
 /// `database_vs_surfaces.csv` and one PNG per coefficient (trends against span and sweep).
 fn write_comparison(out: &Path, ours: &CoefficientTables, surfaces: &CoefficientTables) -> Result<()> {
     let mut csv = String::from("coefficient,sweep_deg,span_pct,ours,surfaces,difference_pct\n");
-    let (sweeps, spans) = (surfaces.sweep_grid(), surfaces.span_grid());
-    for name in THESIS_COEFFICIENTS {
+    let [sweeps, spans] = surfaces.axes() else { return Err("the SURFACES tables have two axes".into()) };
+    let (sweeps, spans) = (sweeps.values(), spans.values());
+    for key in &THESIS_COEFFICIENTS {
+        let name = &surfaces.name(key);
         for (i, sweep) in sweeps.iter().enumerate() {
             for (j, span) in spans.iter().enumerate() {
-                let (a, b) = (ours.node(name, i, j).unwrap_or(f64::NAN), surfaces.node(name, i, j).unwrap_or(f64::NAN));
+                let (a, b) =
+                    (ours.node(key, &[i, j]).unwrap_or(f64::NAN), surfaces.node(key, &[i, j]).unwrap_or(f64::NAN));
                 let _ = writeln!(
                     csv,
                     "{name},{:.0},{:.0},{a:.6},{b:.6},{:.2}",
@@ -814,7 +828,7 @@ fn write_comparison(out: &Path, ours: &CoefficientTables, surfaces: &Coefficient
                 let points = spans
                     .iter()
                     .enumerate()
-                    .map(|(j, s)| (s * 100.0, t.node(name, i, j).unwrap_or(f64::NAN)))
+                    .map(|(j, s)| (s * 100.0, t.node(key, &[i, j]).unwrap_or(f64::NAN)))
                     .collect();
                 by_span.push(Series {
                     label: format!("{label}, sweep {:.0}°", sweeps[i].to_degrees()),
@@ -838,7 +852,7 @@ fn write_comparison(out: &Path, ours: &CoefficientTables, surfaces: &Coefficient
                 let points = sweeps
                     .iter()
                     .enumerate()
-                    .map(|(i, s)| (s.to_degrees(), t.node(name, i, j).unwrap_or(f64::NAN)))
+                    .map(|(i, s)| (s.to_degrees(), t.node(key, &[i, j]).unwrap_or(f64::NAN)))
                     .collect();
                 by_sweep.push(Series { label: format!("{label}, span {:.0}%", spans[j] * 100.0), points, dashed });
             }

@@ -8,9 +8,9 @@
 use morph_dynamics::control::longitudinal::DimensionalDerivatives;
 use morph_dynamics::control::modes::{modes, ModeKind};
 use morph_dynamics::control::trim::{trim, TrimBounds, TrimTarget};
-use morph_dynamics::dynamics::aero::MorphState;
-use morph_dynamics::dynamics::aircraft::Morphing;
 use morph_dynamics::dynamics::mav::{ThesisMav, CRUISE_ALTITUDE, CRUISE_SPEED};
+use morph_dynamics::dynamics::morph::MorphState;
+use morph_dynamics::dynamics::morph::Morphing;
 use morph_dynamics::geometry::{
     read_avl_print, Airfoil, AvlGeometry, Lattice, Layout, LiftingSurface, MorphParameters, Naca4, Reference, Section,
     Spacing, Spanwise, SurfaceMesh, TrailingEdge, VortexPlacement, Wing,
@@ -249,7 +249,7 @@ fn main() -> Result<()> {
     let mav = ThesisMav::default();
     let mut worst: f64 = 0.0;
     for (sweep, span) in [(0.0, 0.0), (0.0, 1.0), (30.0, 0.0), (30.0, 1.0)] {
-        let a = mav.aircraft(Morphing::fixed(MorphState { sweep: f64::to_radians(sweep), span })?)?;
+        let a = mav.aircraft(Morphing::fixed(MorphState::from([f64::to_radians(sweep), span]))?)?;
         let t = trim(
             &a,
             &TrimTarget { airspeed: CRUISE_SPEED, altitude: CRUISE_ALTITUDE, flight_path_angle: 0.0, time: 0.0 },

@@ -24,9 +24,11 @@ use crate::control::modes::{modes_by_states, Mode};
 use crate::control::six_dof::{linearize_six_dof, Positions};
 use crate::control::trim::{trim, Trim, TrimBounds, TrimTarget};
 use crate::control::ControlError;
-use crate::dynamics::aero::{AeroInput, AeroLoads, AeroModel, MorphState};
-use crate::dynamics::aircraft::{Aircraft, InertiaModel, Morphing, Propulsion};
+use crate::dynamics::aero::{AeroInput, AeroLoads, AeroModel};
+use crate::dynamics::aircraft::{Aircraft, InertiaModel, Propulsion};
 use crate::dynamics::body::{Body, Motion, Part};
+use crate::dynamics::morph::MorphState;
+use crate::dynamics::morph::Morphing;
 use crate::dynamics::DynamicsError;
 use crate::geometry::{AvlGeometry, AvlMass, Reference};
 use crate::panel::flow::flip;
@@ -186,7 +188,7 @@ pub fn level_flight_modes(
         body,
         aero,
         propulsion: Propulsion { static_thrust: weight, thrust_per_speed: 0.0 },
-        morphing: Morphing::fixed(MorphState::default())?,
+        morphing: Morphing::fixed(MorphState::from([0.0, 0.0]))?,
         gravity: mass.gravity,
         inertia_model: InertiaModel::Plain,
     };
@@ -208,7 +210,7 @@ pub fn level_flight_modes(
         Vector3::zeros(),
         mass.density,
         trim.controls,
-        MorphState::default(),
+        MorphState::from([0.0, 0.0]),
     )?;
     let lift_coefficient = aircraft.aero.lift_coefficient(&input)?;
     let elevator = aircraft.aero.elevator().to_string();

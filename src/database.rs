@@ -9,10 +9,11 @@
 //! angle; $C_{D\alpha}$ and $C_{D0}$ as the tangent of the induced drag there, plus the profile drag.
 //! The reference area, chord and span are the wing's own at each point, as in the thesis's trends.
 
-use crate::dynamics::aero::MorphState;
-use crate::dynamics::aircraft::Morphing;
+use crate::dynamics::coefficient::{Coefficient, Load, Variable};
 use crate::dynamics::mav::ThesisMav;
-use crate::dynamics::table::CoefficientTables;
+use crate::dynamics::morph::MorphState;
+use crate::dynamics::morph::Morphing;
+use crate::dynamics::table::{CoefficientTables, Grid};
 use crate::geometry::thesis::{mav, MavLattice, MavState};
 use crate::geometry::Lattice;
 use crate::panel::{FlowCondition, VlmOptions, VortexLattice};
@@ -20,22 +21,25 @@ use nalgebra::Vector3;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-/// The names of the tables a database holds.
-pub const COEFFICIENTS: [&str; 13] = [
-    "CL0",
-    "CL_alpha",
-    "CL_q",
-    "CL_delta_e",
-    "CD0",
-    "CD_alpha",
-    "Cm0",
-    "Cm_alpha",
-    "Cm_q",
-    "Cm_delta_e",
-    "S_ref",
-    "c_ref",
-    "b_ref",
+/// The tables a database holds (the elevator is its control 0).
+pub const COEFFICIENTS: [Coefficient; 13] = [
+    Coefficient::of(Load::Lift, Variable::Constant),
+    Coefficient::of(Load::Lift, Variable::Alpha),
+    Coefficient::of(Load::Lift, Variable::PitchRate),
+    Coefficient::of(Load::Lift, Variable::Control(0)),
+    Coefficient::of(Load::Drag, Variable::Constant),
+    Coefficient::of(Load::Drag, Variable::Alpha),
+    Coefficient::of(Load::Pitch, Variable::Constant),
+    Coefficient::of(Load::Pitch, Variable::Alpha),
+    Coefficient::of(Load::Pitch, Variable::PitchRate),
+    Coefficient::of(Load::Pitch, Variable::Control(0)),
+    Coefficient::ReferenceArea,
+    Coefficient::ReferenceChord,
+    Coefficient::ReferenceSpan,
 ];
+
+/// The control the database's control derivatives are of.
+pub const ELEVATOR: &str = "elevator";
 
 /// How to build a database.
 #[derive(Debug, Clone, PartialEq)]
@@ -68,6 +72,12 @@ pub enum DatabaseError {
     /// The mass model or the tables failed.
     #[error(transparent)]
     Dynamics(#[from] crate::dynamics::DynamicsError),
+    /// The geometry has no control surface of a channel the database tabulates.
+    #[error("the geometry has no control surface {name:?}")]
+    MissingControl {
+        /// The channel.
+        name: &'static str,
+    },
 }
 
 /// The centre of gravity of the default aircraft at a morph state, in the geometry's axes (x aft,
@@ -87,11 +97,17 @@ pub fn coefficients(
     options: &DatabaseOptions,
 ) -> Result<[f64; 13], DatabaseError> {
     let cg = centre_of_gravity(aircraft, state)?;
-    let geometry = mav(MavState { sweep: state.sweep, span_change: state.span }, options.lattice, cg)?;
+    let (sweep, span_change) = ThesisMav::parameters(&state)?;
+    let geometry = mav(MavState { sweep, span_change }, options.lattice, cg)?;
     let model = VortexLattice::new(Lattice::new(&geometry.surfaces)?, geometry.reference, VlmOptions::default())?;
     let zero = model.solve(&FlowCondition::new(options.airspeed, 0.0))?.total.coefficients;
     let (at, d) = model.derivatives(&FlowCondition::new(options.airspeed, options.alpha))?;
-    let elevator = d.controls.iter().find(|(n, _)| n == "elevator").map(|(_, c)| *c).unwrap_or_default();
+    let elevator = d
+        .controls
+        .iter()
+        .find(|(n, _)| n == ELEVATOR)
+        .map(|(_, c)| *c)
+        .ok_or(DatabaseError::MissingControl { name: ELEVATOR })?;
     let cd_alpha = d.alpha.drag;
     let cd0 = at.total.coefficients.drag - cd_alpha * options.alpha + aircraft.cd0;
     let r = geometry.reference;
@@ -112,17 +128,15 @@ pub fn coefficients(
     ])
 }
 
-/// The database over `sweeps` (rad) × `spans` (fractions), solved in parallel; `progress` is told
-/// how many configurations are done after each one.
+/// The database over a sweep (rad) × span change (fraction) grid, solved in parallel; `progress`
+/// is told how many configurations are done after each one.
 pub fn build(
     aircraft: &ThesisMav,
-    sweeps: &[f64],
-    spans: &[f64],
+    grid: &Grid,
     options: &DatabaseOptions,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<CoefficientTables, DatabaseError> {
-    let points: Vec<MorphState> =
-        sweeps.iter().flat_map(|&sweep| spans.iter().map(move |&span| MorphState { sweep, span })).collect();
+    let points = grid.node_states();
     let done = AtomicUsize::new(0);
     let rows: Vec<[f64; 13]> = points
         .par_iter()
@@ -132,14 +146,18 @@ pub fn build(
             c
         })
         .collect::<Result<_, _>>()?;
-    let mut tables = CoefficientTables::new(sweeps.to_vec(), spans.to_vec())?;
-    for (k, name) in COEFFICIENTS.iter().enumerate() {
-        tables.insert(name, rows.iter().map(|r| r[k]).collect())?;
+    let mut tables = CoefficientTables::new(grid.clone()).with_controls(vec![ELEVATOR.to_string()])?;
+    for (k, key) in COEFFICIENTS.iter().enumerate() {
+        tables.insert(*key, rows.iter().map(|r| r[k]).collect())?;
     }
     Ok(tables)
 }
 
 /// The thesis's grid: sweep 0–30° by 5°, span change 0–100 % by 10 %.
-pub fn thesis_grid() -> (Vec<f64>, Vec<f64>) {
-    ((0..=6).map(|i| f64::from(5 * i).to_radians()).collect(), (0..=10).map(|j| f64::from(j) / 10.0).collect())
+pub fn thesis_grid() -> Grid {
+    Grid::sweep_span(
+        (0..=6).map(|i| f64::from(5 * i).to_radians()).collect(),
+        (0..=10).map(|j| f64::from(j) / 10.0).collect(),
+    )
+    .expect("the thesis grid is increasing")
 }

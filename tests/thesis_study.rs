@@ -8,10 +8,12 @@ use morph_dynamics::control::sas::AltitudeHold;
 use morph_dynamics::control::trim::{trim, TrimBounds, TrimTarget};
 use morph_dynamics::database::{self, DatabaseOptions};
 use morph_dynamics::dynamics::aero::{Controls, TableAero};
-use morph_dynamics::dynamics::aircraft::{Aircraft, Morphing, State};
+use morph_dynamics::dynamics::aircraft::{Aircraft, State};
 use morph_dynamics::dynamics::integrate::{rk4, Trajectory};
 use morph_dynamics::dynamics::mav::{ThesisMav, CRUISE_ALTITUDE, CRUISE_SPEED};
+use morph_dynamics::dynamics::morph::Morphing;
 use morph_dynamics::dynamics::schedule::Schedule;
+use morph_dynamics::dynamics::table::Grid;
 use morph_dynamics::geometry::thesis::MavLattice;
 use morph_dynamics::nalgebra::Complex;
 use std::sync::OnceLock;
@@ -23,8 +25,8 @@ fn aero() -> &'static TableAero {
     AERO.get_or_init(|| {
         let mut options = DatabaseOptions::default();
         options.lattice = MavLattice { wing_chordwise: 4, wing_spanwise: 8, tail_chordwise: 2, tail_spanwise: 3 };
-        let sweeps = [0.0, 15f64.to_radians(), 30f64.to_radians()];
-        let tables = database::build(&ThesisMav::default(), &sweeps, &[0.0, 0.5, 1.0], &options, &|_, _| {}).unwrap();
+        let grid = Grid::sweep_span(vec![0.0, 15f64.to_radians(), 30f64.to_radians()], vec![0.0, 0.5, 1.0]).unwrap();
+        let tables = database::build(&ThesisMav::default(), &grid, &options, &|_, _| {}).unwrap();
         ThesisMav::default().aero().unwrap().with_tables(tables).unwrap()
     })
 }
@@ -32,7 +34,7 @@ fn aero() -> &'static TableAero {
 fn aircraft(sweep_to: f64, span_to: f64, duration: f64) -> Aircraft<TableAero> {
     let schedule =
         |to: f64| if to == 0.0 { Schedule::constant(0.0) } else { Schedule::ramp(0.0, to, START, START + duration) };
-    let morphing = Morphing { sweep: schedule(sweep_to).unwrap(), span: schedule(span_to).unwrap() };
+    let morphing = Morphing::from([schedule(sweep_to).unwrap(), schedule(span_to).unwrap()]);
     Aircraft { aero: aero().clone(), ..ThesisMav::default().aircraft(morphing).unwrap() }
 }
 
@@ -99,18 +101,13 @@ fn sas_during_the_morph_holds_altitude_closer_than_after() {
 fn database_build_is_bit_identical_run_to_run() {
     let mut options = DatabaseOptions::default();
     options.lattice = MavLattice { wing_chordwise: 3, wing_spanwise: 6, tail_chordwise: 2, tail_spanwise: 3 };
-    let (sweeps, spans) = ([0.0, 30f64.to_radians()], [0.0, 0.5, 1.0]);
-    let build = || database::build(&ThesisMav::default(), &sweeps, &spans, &options, &|_, _| {}).unwrap();
+    let grid = Grid::sweep_span(vec![0.0, 30f64.to_radians()], vec![0.0, 0.5, 1.0]).unwrap();
+    let build = || database::build(&ThesisMav::default(), &grid, &options, &|_, _| {}).unwrap();
     let (a, b) = (build(), build());
     let bits = |t: &morph_dynamics::dynamics::table::CoefficientTables| -> Vec<u64> {
         database::COEFFICIENTS
             .iter()
-            .flat_map(|name| {
-                (0..sweeps.len())
-                    .flat_map(move |i| (0..spans.len()).map(move |j| (i, j)))
-                    .map(|(i, j)| t.node(name, i, j).map_or(u64::MAX, f64::to_bits))
-                    .collect::<Vec<_>>()
-            })
+            .flat_map(|key| t.values(key).unwrap_or(&[]).iter().map(|v| v.to_bits()).collect::<Vec<_>>())
             .collect()
     };
     assert_eq!(bits(&a), bits(&b));

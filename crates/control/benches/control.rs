@@ -10,16 +10,18 @@ use morph_control::longitudinal::linearize_longitudinal;
 use morph_control::place::{place, Method};
 use morph_control::sas::{AltitudeHold, OnlineAltitudeHold, ScheduledAltitudeHold};
 use morph_control::trim::{trim, TrimBounds, TrimTarget};
-use morph_dynamics_core::aero::MorphState;
-use morph_dynamics_core::aircraft::{Morphing, State};
+use morph_dynamics_core::aircraft::State;
 use morph_dynamics_core::integrate::rk4;
 use morph_dynamics_core::mav::{ThesisMav, CRUISE_ALTITUDE, CRUISE_SPEED};
+use morph_dynamics_core::morph::MorphState;
+use morph_dynamics_core::morph::Morphing;
 use morph_dynamics_core::schedule::Schedule;
+use morph_dynamics_core::table::Grid;
 use nalgebra::Complex;
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
-    let aircraft = ThesisMav::default().aircraft(Morphing::fixed(MorphState::default()).unwrap()).unwrap();
+    let aircraft = ThesisMav::default().aircraft(Morphing::fixed(MorphState::from([0.0, 0.0])).unwrap()).unwrap();
     let target = TrimTarget { airspeed: CRUISE_SPEED, altitude: CRUISE_ALTITUDE, flight_path_angle: 0.0, time: 0.0 };
     let bounds = TrimBounds::default();
     let t = trim(&aircraft, &target, &bounds).unwrap();
@@ -46,8 +48,7 @@ fn bench(c: &mut Criterion) {
         bench.iter(|| black_box(linearize_longitudinal(&aircraft, &t, 0.0).unwrap()))
     });
     // A 200 s span morph (11-20 s), recorded at 10 Hz.
-    let morphing =
-        Morphing { sweep: Schedule::constant(0.0).unwrap(), span: Schedule::ramp(0.0, 1.0, 11.0, 20.0).unwrap() };
+    let morphing = Morphing::from([Schedule::constant(0.0).unwrap(), Schedule::ramp(0.0, 1.0, 11.0, 20.0).unwrap()]);
     let flying = ThesisMav::default().aircraft(morphing).unwrap();
     let start = trim(&flying, &target, &bounds).unwrap();
     let open = |t: f64, x: &State| flying.derivative(t, x, &start.controls);
@@ -61,7 +62,12 @@ fn bench(c: &mut Criterion) {
         let t = trim(&a, &target, &bounds)?;
         AltitudeHold::design(&a, &t, 0.0, &poles, Method::BassGura, 11.0)
     };
-    let grid = ScheduledAltitudeHold::design(&[0.0, 0.5], &[0.0, 0.5, 1.0], 11.0, &design).unwrap();
+    let grid = ScheduledAltitudeHold::design(
+        &Grid::sweep_span([0.0, 0.5].to_vec(), [0.0, 0.5, 1.0].to_vec()).unwrap(),
+        11.0,
+        &design,
+    )
+    .unwrap();
     let targets = |_: &StateSpace| Ok(poles.to_vec());
     group.bench_function("run_200s_open_loop", |bench| {
         bench.iter(|| black_box(rk4(open, 0.0, start.state, 200.0, 0.01, 100).unwrap()))
@@ -69,7 +75,7 @@ fn bench(c: &mut Criterion) {
     group.bench_function("run_200s_online_altitude_hold", |bench| {
         bench.iter(|| {
             let online = OnlineAltitudeHold::new(&flying, &grid, &targets, Method::BassGura, 0.1).unwrap();
-            let law = |t: f64, x: &State| flying.derivative(t, x, &online.controls(t, x, &start.controls));
+            let law = |t: f64, x: &State| flying.derivative(t, x, &online.controls(t, x, &start.controls)?);
             black_box(rk4(law, 0.0, start.state, 200.0, 0.01, 100).unwrap())
         })
     });

@@ -11,8 +11,11 @@ use crate::lqr::lqr;
 use crate::sas::DesignGrid;
 use crate::six_dof::{linearize_six_dof, Positions};
 use crate::trim::Trim;
-use morph_dynamics_core::aero::{AeroModel, Controls, MorphState};
+use morph_dynamics_core::aero::{AeroModel, Controls};
 use morph_dynamics_core::aircraft::{Aircraft, State};
+use morph_dynamics_core::morph::MorphState;
+use morph_dynamics_core::table::Grid;
+use morph_dynamics_core::Result as DynamicsResult;
 use nalgebra::{Complex, DMatrix};
 
 /// The lateral states fed back, as named in the full linear model.
@@ -90,8 +93,8 @@ fn feedback(gain: &DMatrix<f64>, target: &Trim, x: &State, open_loop: &Controls)
     Controls { aileron: target.controls.aileron - u[0], rudder: target.controls.rudder - u[1], ..*open_loop }
 }
 
-/// The lateral hold designed at every point of a sweep × span grid, its gain interpolated
-/// bilinearly at the current shape (clamped to the grid).
+/// The lateral hold designed at every node of a morph grid, its gain interpolated multilinearly at
+/// the current shape (clamped to the grid).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScheduledLateralHold {
     grid: DesignGrid<LateralHold>,
@@ -100,31 +103,33 @@ pub struct ScheduledLateralHold {
 
 impl ScheduledLateralHold {
     /// Designs at every grid point (`design(state)` returns that shape's controller).
-    pub fn design(
-        sweeps: &[f64],
-        spans: &[f64],
-        engage_time: f64,
-        design: &dyn Fn(MorphState) -> Result<LateralHold>,
-    ) -> Result<Self> {
-        Ok(Self { grid: DesignGrid::new(sweeps, spans, design)?, engage_time })
+    pub fn design(grid: &Grid, engage_time: f64, design: &dyn Fn(MorphState) -> Result<LateralHold>) -> Result<Self> {
+        Ok(Self { grid: DesignGrid::new(grid, design)?, engage_time })
     }
 
-    /// The design at grid point (i, j).
-    pub fn at_node(&self, i: usize, j: usize) -> Option<&LateralHold> {
-        self.grid.at_node(i, j)
+    /// The design at the grid node of these per-axis indices.
+    pub fn at_node(&self, indices: &[usize]) -> Option<&LateralHold> {
+        self.grid.at_node(indices)
     }
 
     /// The interpolated gain at `shape`.
-    pub fn gain(&self, shape: MorphState) -> DMatrix<f64> {
-        self.grid.weighted(shape).iter().fold(DMatrix::zeros(2, 4), |k, (d, w)| k + &d.gain * *w)
+    pub fn gain(&self, shape: MorphState) -> DynamicsResult<DMatrix<f64>> {
+        Ok(self.grid.weighted(shape)?.iter().fold(DMatrix::zeros(2, 4), |k, (d, w)| k + &d.gain * *w))
     }
 
     /// The controls at time `t`, state `x` and shape `shape`: `open_loop` before engagement, then
     /// the interpolated gain's feedback about wings-level flight at the trim `target`.
-    pub fn controls(&self, t: f64, x: &State, shape: MorphState, target: &Trim, open_loop: &Controls) -> Controls {
+    pub fn controls(
+        &self,
+        t: f64,
+        x: &State,
+        shape: MorphState,
+        target: &Trim,
+        open_loop: &Controls,
+    ) -> DynamicsResult<Controls> {
         if t < self.engage_time {
-            return *open_loop;
+            return Ok(*open_loop);
         }
-        feedback(&self.gain(shape), target, x, open_loop)
+        Ok(feedback(&self.gain(shape)?, target, x, open_loop))
     }
 }

@@ -8,6 +8,7 @@ use crate::trim::Trim;
 use morph_dynamics_core::aero::{AeroInput, AeroModel, Controls, TableAero};
 use morph_dynamics_core::aircraft::{Aircraft, State};
 use morph_dynamics_core::atmosphere::isa;
+use morph_dynamics_core::coefficient::{Coefficient, Load, Variable};
 use morph_dynamics_core::units::FOOT;
 use nalgebra::{DMatrix, DVector, Vector3};
 
@@ -173,8 +174,10 @@ pub fn dimensional_derivatives(
     let aero = &aircraft.aero;
     let morph = &input.morph;
     let [area, chord, _] = aero.reference_at(morph)?;
-    let t = |name: &str| aero.coefficient(name, morph);
-    let (cl_a, cl_q, cd_a, cm_a, cm_q) = (t("CL_alpha")?, t("CL_q")?, t("CD_alpha")?, t("Cm_alpha")?, t("Cm_q")?);
+    let t = |load, per| aero.coefficient(&Coefficient::of(load, per), morph);
+    let (cl_a, cl_q, cd_a) =
+        (t(Load::Lift, Variable::Alpha)?, t(Load::Lift, Variable::PitchRate)?, t(Load::Drag, Variable::Alpha)?);
+    let (cm_a, cm_q) = (t(Load::Pitch, Variable::Alpha)?, t(Load::Pitch, Variable::PitchRate)?);
     let [cl, cd, _, _, cm, _] = aero.coefficients(&input)?;
     let q = input.dynamic_pressure();
     let (sa, ca) = alpha.sin_cos();

@@ -3,7 +3,7 @@
 //! $\delta_e = \delta_{e,\text{trim}} - K(\mathbf x - \mathbf x_\text{trim})$, with $K$ placed by
 //! Bass–Gura on the linear model about the target trim, engaged at a chosen time; and the same
 //! controller scheduled over the morph grid ([`ScheduledAltitudeHold`]): designs at the grid
-//! points, gains, trim state and trim controls interpolated bilinearly at the current shape; and
+//! points, gains, trim state and trim controls interpolated multilinearly at the current shape; and
 //! the online variant ([`OnlineAltitudeHold`]) that recomputes its gain at each control step from
 //! the current shape's linear model.
 
@@ -14,8 +14,11 @@ use crate::longitudinal::linearize_longitudinal;
 use crate::longitudinal::linearize_longitudinal_at;
 use crate::place::{place, Method, Placement};
 use crate::trim::Trim;
-use morph_dynamics_core::aero::{AeroModel, Controls, MorphState};
+use morph_dynamics_core::aero::{AeroModel, Controls};
 use morph_dynamics_core::aircraft::{Aircraft, State};
+use morph_dynamics_core::morph::MorphState;
+use morph_dynamics_core::table::{Bounds, Grid};
+use morph_dynamics_core::Result as DynamicsResult;
 use nalgebra::{Complex, DVector};
 use std::cell::RefCell;
 
@@ -64,8 +67,8 @@ impl AltitudeHold {
     }
 }
 
-/// The altitude hold designed at every point of a sweep × span grid and interpolated at the current
-/// shape: gain, trim state and trim controls bilinear in (sweep, span), clamped to the grid.
+/// The altitude hold designed at every node of a morph grid and interpolated at the current shape:
+/// gain, trim state and trim controls multilinear in the morph parameters, clamped to the grid.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScheduledAltitudeHold {
     grid: DesignGrid<AltitudeHold>,
@@ -75,104 +78,76 @@ pub struct ScheduledAltitudeHold {
 impl ScheduledAltitudeHold {
     /// Designs at every grid point: `design(state)` returns the point's controller (its aircraft
     /// fixed at that shape, trimmed, with its poles placed). Both axes strictly increasing.
-    pub fn design(
-        sweeps: &[f64],
-        spans: &[f64],
-        engage_time: f64,
-        design: &dyn Fn(MorphState) -> Result<AltitudeHold>,
-    ) -> Result<Self> {
-        Ok(Self { grid: DesignGrid::new(sweeps, spans, design)?, engage_time })
+    pub fn design(grid: &Grid, engage_time: f64, design: &dyn Fn(MorphState) -> Result<AltitudeHold>) -> Result<Self> {
+        Ok(Self { grid: DesignGrid::new(grid, design)?, engage_time })
     }
 
-    /// The design at grid point (i, j).
-    pub fn at_node(&self, i: usize, j: usize) -> Option<&AltitudeHold> {
-        self.grid.at_node(i, j)
+    /// The design at the grid node of these per-axis indices.
+    pub fn at_node(&self, indices: &[usize]) -> Option<&AltitudeHold> {
+        self.grid.at_node(indices)
     }
 
-    /// The grid's sweep and span values.
-    pub fn grid(&self) -> (&[f64], &[f64]) {
-        self.grid.axes()
+    /// The morph grid.
+    pub fn grid(&self) -> &Grid {
+        self.grid.grid()
     }
 
     /// The interpolated gain, trim state, trim elevator and throttle at `shape`.
-    pub fn interpolate(&self, shape: MorphState) -> (DVector<f64>, State, f64, f64) {
+    pub fn interpolate(&self, shape: MorphState) -> DynamicsResult<(DVector<f64>, State, f64, f64)> {
         let n = self.grid.designs[0].gain.len();
         let (mut gain, mut state, mut elevator, mut throttle) = (DVector::zeros(n), State::zeros(), 0.0, 0.0);
-        for (d, w) in self.grid.weighted(shape) {
+        for (d, w) in self.grid.weighted(shape)? {
             gain += &d.gain * w;
             state += d.target.state * w;
             elevator += d.target.controls.elevator * w;
             throttle += d.target.controls.throttle * w;
         }
-        (gain, state, elevator, throttle)
+        Ok((gain, state, elevator, throttle))
     }
 
     /// The controls at time `t`, state `x` and current shape `shape`: `open_loop` before engagement,
-    /// then the interpolated design's feedback about its interpolated trim.
-    pub fn controls(&self, t: f64, x: &State, shape: MorphState, open_loop: &Controls) -> Controls {
+    /// then the interpolated design's feedback about its interpolated trim; an error for a shape of
+    /// another dimension than the grid's, or not a number.
+    pub fn controls(&self, t: f64, x: &State, shape: MorphState, open_loop: &Controls) -> DynamicsResult<Controls> {
         if t < self.engage_time {
-            return *open_loop;
+            return Ok(*open_loop);
         }
-        let (gain, trim, elevator, throttle) = self.interpolate(shape);
+        let (gain, trim, elevator, throttle) = self.interpolate(shape)?;
         let error = [x[0] - trim[0], x[2] - trim[2], x[4] - trim[4], x[7] - trim[7], -(x[11] - trim[11])];
         let feedback: f64 = gain.iter().zip(error).map(|(k, e)| k * e).sum();
-        Controls { elevator: elevator - feedback, throttle, ..*open_loop }
+        Ok(Controls { elevator: elevator - feedback, throttle, ..*open_loop })
     }
 }
 
-/// Designs at every point of a sweep × span grid, row-major over (sweep, span), interpolated
-/// bilinearly (clamped to the grid) by the schedules built on it.
+/// Designs at every node of a morph grid, in node order, interpolated multilinearly (clamped to the
+/// grid) by the schedules built on it.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct DesignGrid<T> {
-    sweeps: Vec<f64>,
-    spans: Vec<f64>,
+    grid: Grid,
     designs: Vec<T>,
 }
 
 impl<T> DesignGrid<T> {
-    /// `design` at every point; at least two points on each axis, finite and strictly increasing.
-    pub fn new(sweeps: &[f64], spans: &[f64], design: &dyn Fn(MorphState) -> Result<T>) -> Result<Self> {
-        for (what, axis) in [("sweep grid points", sweeps), ("span grid points", spans)] {
-            if axis.len() < 2 {
-                return Err(ControlError::Dimension { what, expected: 2, found: axis.len() });
-            }
-            if axis.windows(2).any(|w| !(w[1] > w[0])) {
-                return Err(ControlError::NonFinite("grid (it must be finite and strictly increasing)"));
-            }
-        }
-        let designs = sweeps
-            .iter()
-            .flat_map(|&sweep| spans.iter().map(move |&span| MorphState { sweep, span }))
-            .map(design)
-            .collect::<Result<Vec<_>>>()?;
-        Ok(Self { sweeps: sweeps.to_vec(), spans: spans.to_vec(), designs })
+    /// `design` at every node.
+    pub fn new(grid: &Grid, design: &dyn Fn(MorphState) -> Result<T>) -> Result<Self> {
+        let designs = grid.node_states().into_iter().map(design).collect::<Result<Vec<_>>>()?;
+        Ok(Self { grid: grid.clone(), designs })
     }
 
-    /// The design at grid point (i, j).
-    pub fn at_node(&self, i: usize, j: usize) -> Option<&T> {
-        (i < self.sweeps.len() && j < self.spans.len()).then(|| &self.designs[i * self.spans.len() + j])
+    /// The design at the node of these per-axis indices.
+    pub fn at_node(&self, indices: &[usize]) -> Option<&T> {
+        self.designs.get(self.grid.node(indices)?)
     }
 
-    /// The grid's sweep and span values.
-    pub fn axes(&self) -> (&[f64], &[f64]) {
-        (&self.sweeps, &self.spans)
+    /// The grid.
+    pub fn grid(&self) -> &Grid {
+        &self.grid
     }
 
-    /// The four designs around `shape` and their bilinear weights.
-    pub fn weighted(&self, shape: MorphState) -> [(&T, f64); 4] {
-        let locate = |axis: &[f64], v: f64| {
-            let v = v.clamp(axis[0], axis[axis.len() - 1]);
-            let k = (axis.partition_point(|&a| a <= v).max(1) - 1).min(axis.len() - 2);
-            (k, (v - axis[k]) / (axis[k + 1] - axis[k]))
-        };
-        let ((i, s), (j, t)) = (locate(&self.sweeps, shape.sweep), locate(&self.spans, shape.span));
-        let at = |a: usize, b: usize| &self.designs[a * self.spans.len() + b];
-        [
-            (at(i, j), (1.0 - s) * (1.0 - t)),
-            (at(i + 1, j), s * (1.0 - t)),
-            (at(i, j + 1), (1.0 - s) * t),
-            (at(i + 1, j + 1), s * t),
-        ]
+    /// The designs around `shape` with their multilinear weights.
+    pub fn weighted(&self, shape: MorphState) -> DynamicsResult<Vec<(&T, f64)>> {
+        let cell = self.grid.cell(&shape, Bounds::Clamp)?;
+        Ok(cell.corners().map(|(node, w)| (&self.designs[node], w)).collect())
     }
 }
 
@@ -216,13 +191,14 @@ impl<'a, A: AeroModel> OnlineAltitudeHold<'a, A> {
 
     /// The controls at time `t` and state `x`: `open_loop` before the trims' engagement time, then
     /// the feedback with the gain of the current control step (designed on the step's first call;
-    /// a design that fails keeps the previous gain, or the interpolated one).
-    pub fn controls(&self, t: f64, x: &State, open_loop: &Controls) -> Controls {
+    /// a design that fails keeps the previous gain, or the interpolated one); an error when the
+    /// aircraft's morph state does not fit the trims' grid.
+    pub fn controls(&self, t: f64, x: &State, open_loop: &Controls) -> DynamicsResult<Controls> {
         if t < self.trims.engage_time {
-            return *open_loop;
+            return Ok(*open_loop);
         }
         let shape = self.aircraft.morphing.at(t);
-        let (scheduled, trim, elevator, throttle) = self.trims.interpolate(shape);
+        let (scheduled, trim, elevator, throttle) = self.trims.interpolate(shape)?;
         let step = (t / self.period + 1e-9).floor() as i64;
         let current = self.held.borrow().as_ref().filter(|(k, _)| *k == step).map(|(_, g)| g.clone());
         let gain = current.unwrap_or_else(|| {
@@ -239,6 +215,6 @@ impl<'a, A: AeroModel> OnlineAltitudeHold<'a, A> {
         });
         let error = [x[0] - trim[0], x[2] - trim[2], x[4] - trim[4], x[7] - trim[7], -(x[11] - trim[11])];
         let feedback: f64 = gain.iter().zip(error).map(|(k, e)| k * e).sum();
-        Controls { elevator: elevator - feedback, throttle, ..*open_loop }
+        Ok(Controls { elevator: elevator - feedback, throttle, ..*open_loop })
     }
 }

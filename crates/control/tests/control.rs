@@ -7,16 +7,18 @@ use morph_control::place::{place, Method};
 use morph_control::sas::AltitudeHold;
 use morph_control::trim::{trim, Trim, TrimBounds, TrimTarget};
 use morph_control::ControlError;
-use morph_dynamics_core::aero::{MorphState, TableAero};
-use morph_dynamics_core::aircraft::{Aircraft, Morphing};
+use morph_dynamics_core::aero::TableAero;
+use morph_dynamics_core::aircraft::Aircraft;
 use morph_dynamics_core::integrate::rk4;
 use morph_dynamics_core::mav::{ThesisMav, CRUISE_ALTITUDE, CRUISE_SPEED};
+use morph_dynamics_core::morph::{MorphState, Morphing};
 use morph_dynamics_core::schedule::Schedule;
+use morph_dynamics_core::table::Grid;
 use nalgebra::{Complex, DMatrix, DVector};
 use proptest::prelude::*;
 
 fn aircraft(sweep_deg: f64, span: f64) -> Aircraft<TableAero> {
-    ThesisMav::default().aircraft(Morphing::fixed(MorphState { sweep: sweep_deg.to_radians(), span }).unwrap()).unwrap()
+    ThesisMav::default().aircraft(Morphing::fixed(MorphState::from([sweep_deg.to_radians(), span])).unwrap()).unwrap()
 }
 
 fn cruise(time: f64) -> TrimTarget {
@@ -144,8 +146,7 @@ proptest! {
 #[test]
 fn altitude_hold_after_a_span_morph() {
     let (start, end) = (11.0, 20.0);
-    let morphing =
-        Morphing { sweep: Schedule::constant(0.0).unwrap(), span: Schedule::ramp(0.0, 1.0, start, end).unwrap() };
+    let morphing = Morphing::from([Schedule::constant(0.0).unwrap(), Schedule::ramp(0.0, 1.0, start, end).unwrap()]);
     let mav = ThesisMav::default();
     let flying = mav.aircraft(morphing).unwrap();
     let initial = trim(&flying, &cruise(0.0), &TrimBounds::default()).unwrap();
@@ -239,11 +240,11 @@ fn grid_poles() -> Vec<Complex<f64>> {
 fn scheduled_grid() -> morph_control::sas::ScheduledAltitudeHold {
     let poles = grid_poles();
     let design = |s: MorphState| {
-        let a = aircraft(s.sweep.to_degrees(), s.span);
+        let a = aircraft(s[0].to_degrees(), s[1]);
         AltitudeHold::design(&a, &trimmed(&a), 0.0, &poles, Method::BassGura, 0.0)
     };
-    morph_control::sas::ScheduledAltitudeHold::design(&GRID_SWEEPS_DEG.map(f64::to_radians), &GRID_SPANS, 0.0, &design)
-        .unwrap()
+    let grid = Grid::sweep_span(GRID_SWEEPS_DEG.map(f64::to_radians).to_vec(), GRID_SPANS.to_vec()).unwrap();
+    morph_control::sas::ScheduledAltitudeHold::design(&grid, 0.0, &design).unwrap()
 }
 
 /// The altitude hold scheduled over a sweep × span grid places the closed-loop poles of the
@@ -254,14 +255,14 @@ fn scheduled_altitude_hold_places_its_poles_at_every_grid_point() {
     use morph_control::longitudinal::linearize_longitudinal;
     let (poles, sweeps, spans) = (grid_poles(), GRID_SWEEPS_DEG.map(f64::to_radians), GRID_SPANS);
     let scheduled = scheduled_grid();
-    let fixed = scheduled.at_node(0, 0).unwrap().gain.clone();
+    let fixed = scheduled.at_node(&[0, 0]).unwrap().gain.clone();
     let mut largest_drift: f64 = 0.0;
     for (i, &sweep) in sweeps.iter().enumerate() {
         for (j, &span) in spans.iter().enumerate() {
             let a = aircraft(sweep.to_degrees(), span);
             let model = linearize_longitudinal(&a, &trimmed(&a), 0.0).unwrap();
             let b = model.input_column("elevator").unwrap();
-            let (gain, ..) = scheduled.interpolate(MorphState { sweep, span });
+            let (gain, ..) = scheduled.interpolate(MorphState::from([sweep, span])).unwrap();
             let closest = |k: &DVector<f64>| -> f64 {
                 let eig = (&model.a - &b * k.transpose()).complex_eigenvalues();
                 poles
@@ -285,10 +286,8 @@ fn ltv_model_predicts_small_perturbations_through_a_morph() {
     use morph_control::frozen::{along_trajectory, frozen_response, ltv_response};
     use nalgebra::DVector;
     let (t0, duration) = (1.0, 4.0);
-    let morphing = Morphing {
-        sweep: Schedule::constant(0.0).unwrap(),
-        span: Schedule::ramp(0.0, 1.0, t0, t0 + duration).unwrap(),
-    };
+    let morphing =
+        Morphing::from([Schedule::constant(0.0).unwrap(), Schedule::ramp(0.0, 1.0, t0, t0 + duration).unwrap()]);
     let flying = ThesisMav::default().aircraft(morphing).unwrap();
     let initial = trimmed(&flying);
     let f = |t: f64, x: &morph_dynamics_core::aircraft::State| flying.derivative(t, x, &initial.controls);
@@ -330,14 +329,14 @@ fn online_altitude_hold_equals_the_scheduled_design_at_a_grid_point() {
     let flying = aircraft(15.0, 0.5);
     let targets_of = |_: &StateSpace| Ok(poles.clone());
     let online = OnlineAltitudeHold::new(&flying, &scheduled, &targets_of, Method::BassGura, 0.1).unwrap();
-    let node = scheduled.at_node(1, 1).unwrap();
+    let node = scheduled.at_node(&[1, 1]).unwrap();
     let x = node.target.state;
     let mut probe = x;
     probe[2] += 1.0;
-    let u = online.controls(0.3, &probe, &node.target.controls);
+    let u = online.controls(0.3, &probe, &node.target.controls).unwrap();
     let expected = node.target.controls.elevator - node.gain[1];
     assert!((u.elevator - expected).abs() < 1e-9 * (1.0 + expected.abs()), "{} vs {expected}", u.elevator);
-    online.controls(0.35, &x, &node.target.controls);
+    online.controls(0.35, &x, &node.target.controls).unwrap();
     assert_eq!(online.designs(), 1, "one design per control period");
     assert!(OnlineAltitudeHold::new(&flying, &scheduled, &targets_of, Method::BassGura, 0.0).is_err());
 }

@@ -4,16 +4,18 @@
 use morph_control::lateral_hold::{LateralHold, LateralWeights, ScheduledLateralHold};
 use morph_control::modes::{lateral_modes, ModeKind};
 use morph_control::trim::{trim, Trim, TrimBounds, TrimTarget};
-use morph_dynamics_core::aero::{MorphState, TableAero};
-use morph_dynamics_core::aircraft::{Aircraft, Morphing};
+use morph_dynamics_core::aero::TableAero;
+use morph_dynamics_core::aircraft::Aircraft;
 use morph_dynamics_core::integrate::rk4;
 use morph_dynamics_core::mav::{ThesisMav, CRUISE_ALTITUDE, CRUISE_SPEED};
+use morph_dynamics_core::morph::{MorphState, Morphing};
+use morph_dynamics_core::table::Grid;
 
 const FULL_SWEEP: f64 = std::f64::consts::PI / 6.0;
 const CORNERS: [(f64, f64); 4] = [(0.0, 0.0), (0.0, 1.0), (FULL_SWEEP, 0.0), (FULL_SWEEP, 1.0)];
 
 fn fixed(sweep: f64, span: f64) -> Aircraft<TableAero> {
-    ThesisMav::default().aircraft(Morphing::fixed(MorphState { sweep, span }).unwrap()).unwrap()
+    ThesisMav::default().aircraft(Morphing::fixed(MorphState::from([sweep, span])).unwrap()).unwrap()
 }
 
 fn cruise(a: &Aircraft<TableAero>) -> Trim {
@@ -73,19 +75,21 @@ fn the_scheduled_hold_is_each_design_at_its_grid_point() {
     let sweeps = [0.0, FULL_SWEEP];
     let spans = [0.0, 0.5, 1.0];
     let design = |state: MorphState| {
-        let a = fixed(state.sweep, state.span);
+        let a = fixed(state[0], state[1]);
         LateralHold::design(&a, &cruise(&a), 0.0, &LateralWeights::default(), 0.0)
     };
-    let scheduled = ScheduledLateralHold::design(&sweeps, &spans, 0.0, &design).unwrap();
+    let grid = Grid::sweep_span(sweeps.to_vec(), spans.to_vec()).unwrap();
+    let scheduled = ScheduledLateralHold::design(&grid, 0.0, &design).unwrap();
     for (i, &sweep) in sweeps.iter().enumerate() {
         for (j, &span) in spans.iter().enumerate() {
-            let node = scheduled.at_node(i, j).unwrap();
-            assert!((scheduled.gain(MorphState { sweep, span }) - &node.gain).amax() < 1e-12);
+            let node = scheduled.at_node(&[i, j]).unwrap();
+            assert!((scheduled.gain(MorphState::from([sweep, span])).unwrap() - &node.gain).amax() < 1e-12);
         }
     }
     // Midway between two points the gain is their mean.
-    let mid = scheduled.gain(MorphState { sweep: 0.0, span: 0.25 });
-    let mean = (&scheduled.at_node(0, 0).unwrap().gain + &scheduled.at_node(0, 1).unwrap().gain) * 0.5;
+    let mid = scheduled.gain(MorphState::from([0.0, 0.25])).unwrap();
+    assert!(scheduled.gain(MorphState::from([0.0])).is_err());
+    let mean = (&scheduled.at_node(&[0, 0]).unwrap().gain + &scheduled.at_node(&[0, 1]).unwrap().gain) * 0.5;
     assert!((mid - mean).amax() < 1e-12);
-    assert!(ScheduledLateralHold::design(&[0.0], &spans, 0.0, &design).is_err());
+    assert!(Grid::sweep_span(vec![0.0], spans.to_vec()).is_err());
 }

@@ -6,9 +6,11 @@ use morph_control::linearize::Scheme;
 use morph_control::longitudinal::linearize_longitudinal;
 use morph_control::six_dof::{lateral_block, linearize_six_dof, longitudinal_block, Positions, LATERAL, LONGITUDINAL};
 use morph_control::trim::{trim, Trim, TrimBounds, TrimTarget};
-use morph_dynamics_core::aero::{MorphState, TableAero};
-use morph_dynamics_core::aircraft::{Aircraft, Morphing};
+use morph_dynamics_core::aero::TableAero;
+use morph_dynamics_core::aircraft::Aircraft;
 use morph_dynamics_core::mav::{ThesisMav, CRUISE_ALTITUDE, CRUISE_SPEED};
+use morph_dynamics_core::morph::MorphState;
+use morph_dynamics_core::morph::Morphing;
 use morph_dynamics_core::schedule::Schedule;
 
 fn fixed(state: MorphState) -> Aircraft<TableAero> {
@@ -22,7 +24,7 @@ fn cruise(a: &Aircraft<TableAero>, time: f64) -> Trim {
 
 #[test]
 fn the_longitudinal_block_is_the_longitudinal_model_and_symmetric_flight_decouples() {
-    let a = fixed(MorphState { sweep: 0.2, span: 0.5 });
+    let a = fixed(MorphState::from([0.2, 0.5]));
     let t = cruise(&a, 0.0);
     let full = linearize_six_dof(&a, &t.state, &t.controls, 0.0, Positions::Kept, Scheme::Central).unwrap();
     assert_eq!(full.a.nrows(), 12);
@@ -50,7 +52,7 @@ fn the_longitudinal_block_is_the_longitudinal_model_and_symmetric_flight_decoupl
 
 #[test]
 fn central_and_four_point_differences_agree() {
-    let a = fixed(MorphState { sweep: 0.0, span: 1.0 });
+    let a = fixed(MorphState::from([0.0, 1.0]));
     let t = cruise(&a, 0.0);
     let two = linearize_six_dof(&a, &t.state, &t.controls, 0.0, Positions::Dropped, Scheme::Central).unwrap();
     let four = linearize_six_dof(&a, &t.state, &t.controls, 0.0, Positions::Dropped, Scheme::FourPoint).unwrap();
@@ -63,8 +65,7 @@ fn central_and_four_point_differences_agree() {
 #[test]
 fn a_model_during_a_morph_has_the_inertia_rate_terms_and_one_at_rest_does_not() {
     // Span extended from 0 to 1 between 1 s and 10 s.
-    let morphing =
-        Morphing { sweep: Schedule::constant(0.0).unwrap(), span: Schedule::ramp(0.0, 1.0, 1.0, 10.0).unwrap() };
+    let morphing = Morphing::from([Schedule::constant(0.0).unwrap(), Schedule::ramp(0.0, 1.0, 1.0, 10.0).unwrap()]);
     let morphing_aircraft = ThesisMav::default().aircraft(morphing).unwrap();
     for (time, moving) in [(5.0, true), (0.5, false)] {
         let frozen = fixed(morphing.at(time));
@@ -87,7 +88,7 @@ fn a_model_during_a_morph_has_the_inertia_rate_terms_and_one_at_rest_does_not() 
 #[test]
 fn a_coordinated_turn_balances_every_force_and_moment() {
     use morph_control::trim::{trim_steady, Manoeuvre, SteadyTarget};
-    let a = fixed(MorphState { sweep: 0.0, span: 0.5 });
+    let a = fixed(MorphState::from([0.0, 0.5]));
     let bank = 20f64.to_radians();
     let target = SteadyTarget {
         airspeed: CRUISE_SPEED,
@@ -120,7 +121,7 @@ fn a_coordinated_turn_balances_every_force_and_moment() {
 #[test]
 fn a_steady_sideslip_is_held_by_bank_and_rudder() {
     use morph_control::trim::{trim_steady, Manoeuvre, SteadyTarget};
-    let a = fixed(MorphState { sweep: 0.0, span: 0.0 });
+    let a = fixed(MorphState::from([0.0, 0.0]));
     let target = SteadyTarget {
         airspeed: CRUISE_SPEED,
         altitude: CRUISE_ALTITUDE,

@@ -5,15 +5,15 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use morph_dynamics_core::aero::Controls;
-use morph_dynamics_core::aircraft::{Morphing, State};
+use morph_dynamics_core::aircraft::State;
 use morph_dynamics_core::integrate::rk4;
 use morph_dynamics_core::mav::{ThesisMav, CRUISE_ALTITUDE, CRUISE_SPEED};
+use morph_dynamics_core::morph::Morphing;
 use morph_dynamics_core::schedule::Schedule;
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
-    let morphing =
-        Morphing { sweep: Schedule::constant(0.0).unwrap(), span: Schedule::ramp(0.0, 1.0, 11.0, 20.0).unwrap() };
+    let morphing = Morphing::from([Schedule::constant(0.0).unwrap(), Schedule::ramp(0.0, 1.0, 11.0, 20.0).unwrap()]);
     let aircraft = ThesisMav::default().aircraft(morphing).unwrap();
     let controls = Controls { elevator: 0.0, throttle: 0.3, ..Controls::default() };
     let mut x0 = State::zeros();

@@ -1,9 +1,15 @@
 //! Aerodynamic models behind one trait: forces and moments from the flow state, the controls and the
 //! morph state.
 
+use crate::coefficient::{Coefficient, Load, Variable};
 use crate::error::{DynamicsError, Result};
+use crate::morph::MorphState;
 use crate::table::{Bounds, CoefficientTables, Packed};
 use nalgebra::Vector3;
+
+/// The control surfaces' channel names, in the order [`Controls::surface`] indexes them and
+/// [`Variable::Control`] indices of a model's constants refer to.
+pub const CHANNELS: [&str; 3] = ["elevator", "aileron", "rudder"];
 
 /// Control positions.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -18,13 +24,17 @@ pub struct Controls {
     pub rudder: f64,
 }
 
-/// The morph state: the parameters the aerodynamic tables are laid over.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct MorphState {
-    /// Wing sweep, rad.
-    pub sweep: f64,
-    /// Span change, fraction of the full extension (0 to 1).
-    pub span: f64,
+impl Controls {
+    /// The deflection of surface channel `k` of [`CHANNELS`], rad (0 past the last).
+    #[inline]
+    pub fn surface(&self, k: usize) -> f64 {
+        match k {
+            0 => self.elevator,
+            1 => self.aileron,
+            2 => self.rudder,
+            _ => 0.0,
+        }
+    }
 }
 
 /// What an aerodynamic model sees.
@@ -129,7 +139,7 @@ pub fn loads_from_coefficients(input: &AeroInput, reference: [f64; 3], c: [f64; 
 }
 
 /// Lateral–directional derivatives held constant over the morph space (per radian; rates per
-/// $\hat p = pb/2V$, $\hat r = rb/2V$).
+/// $\hat p = pb/2V$, $\hat r = rb/2V$), for a [`TableAero`] whose tables are longitudinal only.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct LateralDerivatives {
     /// $C_{Y\beta}$.
@@ -154,66 +164,145 @@ pub struct LateralDerivatives {
     pub cy_rudder: f64,
 }
 
-/// The thesis's table aerodynamics: the longitudinal coefficients bilinear in the morph grid,
-/// $C_L = C_{L0} + C_{L\alpha}\alpha + C_{Lq}\hat q + C_{L\delta_e}\delta_e$,
-/// $C_D = C_{D0} + C_{D\alpha}\alpha$, $C_m = C_{m0} + C_{m\alpha}\alpha + C_{mq}\hat q + C_{m\delta_e}\delta_e$
-/// with $\hat q = q\bar c/2V$, plus constant lateral derivatives. Tables named `CD0`, `Cm0`, `S_ref`,
-/// `c_ref`, `b_ref` override the constants of the same meaning when present.
+impl LateralDerivatives {
+    /// The derivatives as constants of a [`TableAero`] (the controls by their [`CHANNELS`] index).
+    pub fn constants(&self) -> [(Coefficient, f64); 10] {
+        let (aileron, rudder) = (Variable::Control(1), Variable::Control(2));
+        [
+            (Coefficient::of(Load::Side, Variable::Beta), self.cy_beta),
+            (Coefficient::of(Load::Side, rudder), self.cy_rudder),
+            (Coefficient::of(Load::Roll, Variable::Beta), self.cl_beta),
+            (Coefficient::of(Load::Roll, Variable::RollRate), self.cl_p),
+            (Coefficient::of(Load::Roll, Variable::YawRate), self.cl_r),
+            (Coefficient::of(Load::Roll, aileron), self.cl_aileron),
+            (Coefficient::of(Load::Yaw, Variable::Beta), self.cn_beta),
+            (Coefficient::of(Load::Yaw, Variable::RollRate), self.cn_p),
+            (Coefficient::of(Load::Yaw, Variable::YawRate), self.cn_r),
+            (Coefficient::of(Load::Yaw, rudder), self.cn_rudder),
+        ]
+    }
+}
+
+/// Table aerodynamics, linear in the flow angles, the non-dimensional rates and the controls with
+/// coefficients interpolated over the morph grid: for each load
+/// $C_\bullet = C_{\bullet 0} + C_{\bullet\alpha}\alpha + C_{\bullet\beta}\beta +
+/// C_{\bullet p}\hat p + C_{\bullet q}\hat q + C_{\bullet r}\hat r +
+/// \sum_k C_{\bullet\delta_k}\delta_k$ with
+/// $\hat q = q\bar c/2V$, $\hat p = pb/2V$, $\hat r = rb/2V$. The thesis's model is the case of
+/// longitudinal tables (its $C_D = C_{D0} + C_{D\alpha}\alpha$) and constant lateral derivatives.
+///
+/// Each coefficient comes from its table when there is one, else from the constants given, else it
+/// is zero; $C_{L\alpha}$ and $C_{m\alpha}$ must be given one way or the other. The reference area,
+/// chord and span come from the `S_ref`, `c_ref`, `b_ref` tables or the constant reference. Table
+/// control derivatives are matched to the surface channels ([`CHANNELS`]) by name.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TableAero {
     tables: CoefficientTables,
     bounds: Bounds,
-    cd0: f64,
-    cm0: f64,
     reference: [f64; 3],
-    lateral: LateralDerivatives,
-    /// The tables of [`NAMES`] node by node, the constants standing in for absent ones.
-    packed: Packed<13>,
+    constants: Vec<(Coefficient, f64)>,
+    /// The reference tables then each tabulated term's table, node by node.
+    packed: Packed,
+    /// The constant terms' values, placed after the packed columns.
+    fixed: Vec<f64>,
+    /// The non-zero terms, sorted by load then variable.
+    terms: Vec<Term>,
 }
 
-/// The tables [`TableAero`] reads, in the order of its packing; the first eight are required.
-const NAMES: [&str; 13] = [
-    "CL0",
-    "CL_alpha",
-    "CL_q",
-    "CL_delta_e",
-    "CD_alpha",
-    "Cm_alpha",
-    "Cm_q",
-    "Cm_delta_e",
-    "CD0",
-    "Cm0",
-    "S_ref",
-    "c_ref",
-    "b_ref",
-];
+/// One term of a load's sum: its coefficient (an interpolated or a constant column) times a
+/// variable.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Term {
+    load: usize,
+    /// Position in the variables $[1, \alpha, \beta, \hat p, \hat q, \hat r, \delta_0, \dots]$.
+    variable: usize,
+    column: usize,
+}
+
+/// The number of variables a term can multiply: one, five flow variables, the surface channels.
+const VARIABLES: usize = 6 + CHANNELS.len();
+
+/// The most columns one evaluation uses: three references and one per load and variable.
+const MAX_COLUMNS: usize = 3 + 6 * VARIABLES;
+
+/// The position of a variable in the variables vector, the controls by channel index.
+fn slot(per: Variable) -> usize {
+    match per {
+        Variable::Constant => 0,
+        Variable::Alpha => 1,
+        Variable::Beta => 2,
+        Variable::RollRate => 3,
+        Variable::PitchRate => 4,
+        Variable::YawRate => 5,
+        Variable::Control(k) => 6 + k,
+    }
+}
+
+const REFERENCES: [Coefficient; 3] =
+    [Coefficient::ReferenceArea, Coefficient::ReferenceChord, Coefficient::ReferenceSpan];
+
+/// What [`TableAero`] evaluates: the packed tables, the constants after them, and the terms.
+type Layout = (Packed, Vec<f64>, Vec<Term>);
 
 impl TableAero {
-    /// Table aerodynamics from `tables` (which must hold the eight thesis coefficients), with the
-    /// constants `cd0`, `cm0` and `reference` (area, chord, span) used where no table gives them.
-    pub fn new(
-        tables: CoefficientTables,
-        cd0: f64,
-        cm0: f64,
-        reference: [f64; 3],
-        lateral: LateralDerivatives,
-    ) -> Result<Self> {
-        let packed = Self::pack(&tables, cd0, cm0, reference)?;
-        Ok(Self { tables, bounds: Bounds::Error, cd0, cm0, reference, lateral, packed })
+    /// Table aerodynamics from `tables`, with the constant `reference` (area, chord, span) and the
+    /// `constants` (their controls by [`CHANNELS`] index) used where no table gives them.
+    pub fn new(tables: CoefficientTables, reference: [f64; 3], constants: &[(Coefficient, f64)]) -> Result<Self> {
+        let (packed, fixed, terms) = Self::layout(&tables, reference, constants)?;
+        Ok(Self { tables, bounds: Bounds::Error, reference, constants: constants.to_vec(), packed, fixed, terms })
     }
 
-    fn pack(tables: &CoefficientTables, cd0: f64, cm0: f64, reference: [f64; 3]) -> Result<Packed<13>> {
-        if let Some(name) = NAMES[..8].iter().find(|name| !tables.has(name)) {
-            return Err(DynamicsError::MissingTable { name: name.to_string() });
+    fn layout(tables: &CoefficientTables, reference: [f64; 3], constants: &[(Coefficient, f64)]) -> Result<Layout> {
+        let mut columns: Vec<Coefficient> = REFERENCES.to_vec();
+        let mut terms = Vec::new();
+        for key in tables.keys() {
+            let Coefficient::Load { load, per } = *key else { continue };
+            let per = match per {
+                Variable::Control(k) => {
+                    let name = &tables.controls()[k];
+                    let channel =
+                        CHANNELS.iter().position(|c| c == name).ok_or_else(|| DynamicsError::MissingTable {
+                            name: format!("surface channel {name:?} of {}", tables.name(key)),
+                        })?;
+                    Variable::Control(channel)
+                }
+                other => other,
+            };
+            terms.push(Term { load: load.index(), variable: slot(per), column: columns.len() });
+            columns.push(*key);
         }
-        let [s, c, b] = reference;
-        Ok(tables.pack(NAMES, [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, cd0, cm0, s, c, b]))
+        let mut fixed = Vec::new();
+        for (key, value) in constants {
+            let Coefficient::Load { load, per } = *key else { continue };
+            if slot(per) >= VARIABLES {
+                return Err(DynamicsError::MissingTable { name: format!("surface channel of {key}") });
+            }
+            if *value != 0.0 && !tables.has(&table_key(tables, key)) {
+                crate::error::finite("table-model constant", *value)?;
+                terms.push(Term { load: load.index(), variable: slot(per), column: columns.len() + fixed.len() });
+                fixed.push(*value);
+            }
+        }
+        terms.sort_by_key(|t| (t.load, t.variable));
+        if terms.windows(2).any(|w| (w[0].load, w[0].variable) == (w[1].load, w[1].variable)) {
+            return Err(DynamicsError::MissingTable {
+                name: "one value per coefficient (one is given twice, or two tables are of one channel)".into(),
+            });
+        }
+        for load in [Load::Lift, Load::Pitch] {
+            if !terms.iter().any(|t| t.load == load.index() && t.variable == slot(Variable::Alpha)) {
+                return Err(DynamicsError::MissingTable { name: Coefficient::of(load, Variable::Alpha).to_string() });
+            }
+        }
+        let mut defaults = vec![0.0; columns.len()];
+        defaults[..3].copy_from_slice(&reference);
+        Ok((tables.pack(&columns, &defaults), fixed, terms))
     }
 
     /// The same with other tables.
     pub fn with_tables(self, tables: CoefficientTables) -> Result<Self> {
-        let packed = Self::pack(&tables, self.cd0, self.cm0, self.reference)?;
-        Ok(Self { tables, packed, ..self })
+        let (packed, fixed, terms) = Self::layout(&tables, self.reference, &self.constants)?;
+        Ok(Self { tables, packed, fixed, terms, ..self })
     }
 
     /// The same with another out-of-grid rule.
@@ -232,24 +321,36 @@ impl TableAero {
         self.bounds
     }
 
-    /// Every coefficient of [`NAMES`] at a morph state.
+    /// The packed columns at a morph state.
     #[inline]
-    fn interpolate(&self, morph: &MorphState) -> Result<[f64; 13]> {
-        Ok(self.packed.at(&self.tables.cell(morph.sweep, morph.span, self.bounds)?))
+    fn interpolate(&self, morph: &MorphState) -> Result<[f64; MAX_COLUMNS]> {
+        let mut out = [0.0; MAX_COLUMNS];
+        self.packed.at_into(&self.tables.cell(morph, self.bounds)?, &mut out);
+        let width = self.packed.width();
+        out[width..width + self.fixed.len()].copy_from_slice(&self.fixed);
+        Ok(out)
     }
 
     /// Reference area, chord and span at a morph state.
     pub fn reference_at(&self, morph: &MorphState) -> Result<[f64; 3]> {
-        Ok(reference_of(&self.interpolate(morph)?))
+        let t = self.interpolate(morph)?;
+        Ok([t[0], t[1], t[2]])
     }
 
-    /// The coefficient named `name` at a morph state (`CD0` and `Cm0` fall back to the constants).
-    pub fn coefficient(&self, name: &str, morph: &MorphState) -> Result<f64> {
-        let k = NAMES
-            .iter()
-            .position(|n| *n == name)
-            .ok_or_else(|| DynamicsError::MissingTable { name: name.to_string() })?;
-        Ok(self.interpolate(morph)?[k])
+    /// A coefficient at a morph state (its control by [`CHANNELS`] index): its table, its constant,
+    /// or zero.
+    pub fn coefficient(&self, key: &Coefficient, morph: &MorphState) -> Result<f64> {
+        let t = self.interpolate(morph)?;
+        Ok(match *key {
+            Coefficient::ReferenceArea => t[0],
+            Coefficient::ReferenceChord => t[1],
+            Coefficient::ReferenceSpan => t[2],
+            Coefficient::Load { load, per } => self
+                .terms
+                .iter()
+                .find(|term| term.load == load.index() && term.variable == slot(per))
+                .map_or(0.0, |term| t[term.column]),
+        })
     }
 
     /// The six coefficients $[C_L, C_D, C_Y, C_l, C_m, C_n]$ at an input.
@@ -257,36 +358,42 @@ impl TableAero {
         Ok(self.coefficients_of(i, &self.interpolate(&i.morph)?))
     }
 
-    /// [`Self::coefficients`] from the interpolated tables `t`.
+    /// [`Self::coefficients`] from the interpolated columns `t`.
     #[inline]
-    fn coefficients_of(&self, i: &AeroInput, t: &[f64; 13]) -> [f64; 6] {
-        let [cl0, cl_a, cl_q, cl_de, cd_a, cm_a, cm_q, cm_de, cd0, cm0, _, chord, span] = *t;
+    fn coefficients_of(&self, i: &AeroInput, t: &[f64; MAX_COLUMNS]) -> [f64; 6] {
+        let (chord, span) = (t[1], t[2]);
         let q_hat = i.rates.y * chord / (2.0 * i.airspeed);
         let (p_hat, r_hat) = (i.rates.x * span / (2.0 * i.airspeed), i.rates.z * span / (2.0 * i.airspeed));
-        let de = i.controls.elevator;
-        let cl = cl0 + cl_a * i.alpha + cl_q * q_hat + cl_de * de;
-        let cd = cd0 + cd_a * i.alpha;
-        let cm = cm0 + cm_a * i.alpha + cm_q * q_hat + cm_de * de;
-        let l = &self.lateral;
-        let (da, dr) = (i.controls.aileron, i.controls.rudder);
-        let cy = l.cy_beta * i.beta + l.cy_rudder * dr;
-        let roll = l.cl_beta * i.beta + l.cl_p * p_hat + l.cl_r * r_hat + l.cl_aileron * da;
-        let yaw = l.cn_beta * i.beta + l.cn_p * p_hat + l.cn_r * r_hat + l.cn_rudder * dr;
-        [cl, cd, cy, roll, cm, yaw]
+        let c = &i.controls;
+        let variables: [f64; VARIABLES] =
+            [1.0, i.alpha, i.beta, p_hat, q_hat, r_hat, c.surface(0), c.surface(1), c.surface(2)];
+        let mut out = [0.0; 6];
+        for term in &self.terms {
+            out[term.load] += t[term.column] * variables[term.variable];
+        }
+        out
     }
 }
 
-/// Reference area, chord and span from the interpolated tables of [`NAMES`].
-#[inline]
-fn reference_of(t: &[f64; 13]) -> [f64; 3] {
-    [t[10], t[11], t[12]]
+/// The key of a constant's table: its control index turned from a channel into the tables' own.
+fn table_key(tables: &CoefficientTables, key: &Coefficient) -> Coefficient {
+    match *key {
+        Coefficient::Load { load, per: Variable::Control(k) } => {
+            match tables.controls().iter().position(|c| Some(c.as_str()) == CHANNELS.get(k).copied()) {
+                Some(j) => Coefficient::of(load, Variable::Control(j)),
+                // No table of that control: a key no table has.
+                None => Coefficient::of(load, Variable::Control(usize::MAX)),
+            }
+        }
+        other => other,
+    }
 }
 
 impl AeroModel for TableAero {
     #[inline]
     fn loads(&self, input: &AeroInput) -> Result<AeroLoads> {
         let t = self.interpolate(&input.morph)?;
-        Ok(loads_from_coefficients(input, reference_of(&t), self.coefficients_of(input, &t)))
+        Ok(loads_from_coefficients(input, [t[0], t[1], t[2]], self.coefficients_of(input, &t)))
     }
 }
 
@@ -302,7 +409,7 @@ mod tests {
             Vector3::zeros(),
             1.2,
             Controls::default(),
-            MorphState::default(),
+            MorphState::from([0.0, 0.0]),
         )
         .unwrap();
         let loads = loads_from_coefficients(&input, [1.0, 1.0, 1.0], [0.5, 0.05, 0.0, 0.0, 0.0, 0.0]);
@@ -317,7 +424,7 @@ mod tests {
             Vector3::zeros(),
             1.2,
             Controls::default(),
-            MorphState::default()
+            MorphState::from([0.0, 0.0])
         )
         .is_err());
     }

@@ -3,11 +3,11 @@
 //! $\mathbf x = (u, v, w, p, q, r, \phi, \theta, \psi, x_N, y_E, z_D)$ and 3-2-1 Euler angles, or
 //! thirteen with a unit quaternion for all-attitude runs.
 
-use crate::aero::{flow_angles, AeroInput, AeroModel, Controls, MorphState};
+use crate::aero::{flow_angles, AeroInput, AeroModel, Controls};
 use crate::atmosphere::isa;
 use crate::body::Body;
 use crate::error::Result;
-use crate::schedule::Schedule;
+use crate::morph::{MorphState, Morphing};
 use nalgebra::{Matrix3, Quaternion, SVector, UnitQuaternion, Vector3, Vector4};
 
 /// The twelve-element state.
@@ -32,28 +32,6 @@ impl Propulsion {
     #[inline]
     pub fn thrust(&self, throttle: f64, airspeed: f64) -> f64 {
         throttle * (self.static_thrust + self.thrust_per_speed * airspeed).max(0.0)
-    }
-}
-
-/// Independent schedules for sweep and span change.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Morphing {
-    /// Sweep, rad.
-    pub sweep: Schedule,
-    /// Span change, fraction of the full extension.
-    pub span: Schedule,
-}
-
-impl Morphing {
-    /// A fixed morph state.
-    pub fn fixed(state: MorphState) -> Result<Self> {
-        Ok(Self { sweep: Schedule::constant(state.sweep)?, span: Schedule::constant(state.span)? })
-    }
-
-    /// The morph state at time `t`.
-    #[inline]
-    pub fn at(&self, t: f64) -> MorphState {
-        MorphState { sweep: self.sweep.at(t).value, span: self.span.at(t).value }
     }
 }
 

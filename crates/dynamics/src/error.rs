@@ -54,7 +54,15 @@ pub enum DynamicsError {
     #[error("the {axis} grid must hold two or more increasing finite values")]
     TableGrid {
         /// The axis.
-        axis: &'static str,
+        axis: String,
+    },
+    /// A morph state with another number of parameters than the model or table expects.
+    #[error("a morph state of {found} parameters where {expected} are expected")]
+    MorphDimension {
+        /// The parameters expected.
+        expected: usize,
+        /// The parameters given.
+        found: usize,
     },
     /// A table with the wrong number of values, or a non-finite one.
     #[error("table {name:?} needs {expected} finite values, found {found} ({non_finite} not finite)")]

@@ -6,18 +6,21 @@
 //! * [`aircraft`]: the six-degree-of-freedom aircraft with Euler angles or a quaternion;
 //!   [`longitudinal`]: the slides' longitudinal model with $I_{yy}(t)$; [`roll`]: the
 //!   one-degree-of-freedom span-morphing roll and its closed form.
-//! * [`aero`] and [`table`]: aerodynamics behind one trait, the thesis's SURFACES tables with bilinear
-//!   interpolation; [`schedule`]: morph schedules; [`atmosphere`]: ISA; [`integrate`]: RK4 and
+//! * [`morph`]: the morph state of any number of named parameters and its schedules;
+//!   [`aero`], [`coefficient`] and [`table`]: aerodynamics behind one trait, typed coefficient
+//!   names, coefficient tables over N morph parameters with multilinear interpolation (the
+//!   thesis's SURFACES tables among them); [`schedule`]: morph schedules; [`atmosphere`]: ISA; [`integrate`]: RK4 and
 //!   Dormand–Prince 5(4); [`mav`]: the default aircraft; [`history`]: time histories and CSV.
 //!
 //! ```
-//! use morph_dynamics_core::aero::{Controls, MorphState};
-//! use morph_dynamics_core::aircraft::{Morphing, State};
+//! use morph_dynamics_core::aero::Controls;
+//! use morph_dynamics_core::aircraft::State;
+//! use morph_dynamics_core::morph::Morphing;
 //! use morph_dynamics_core::mav::{ThesisMav, CRUISE_ALTITUDE, CRUISE_SPEED};
 //! use morph_dynamics_core::schedule::Schedule;
 //!
 //! // The default aircraft extending its span from t = 11 s to t = 20 s.
-//! let morphing = Morphing { sweep: Schedule::constant(0.0)?, span: Schedule::ramp(0.0, 1.0, 11.0, 20.0)? };
+//! let morphing = Morphing::from([Schedule::constant(0.0)?, Schedule::ramp(0.0, 1.0, 11.0, 20.0)?]);
 //! let aircraft = ThesisMav::default().aircraft(morphing)?;
 //! let mut x = State::zeros();
 //! x[0] = CRUISE_SPEED;
@@ -37,11 +40,13 @@ pub mod aero;
 pub mod aircraft;
 pub mod atmosphere;
 pub mod body;
+pub mod coefficient;
 pub mod error;
 pub mod history;
 pub mod integrate;
 pub mod longitudinal;
 pub mod mav;
+pub mod morph;
 pub mod roll;
 pub mod schedule;
 pub mod table;

@@ -9,10 +9,11 @@
 //! has no component. The centre of gravity is taken as fixed at the body origin.
 
 use crate::aero::{AeroInput, AeroModel, Controls};
-use crate::aircraft::{Morphing, Propulsion};
+use crate::aircraft::Propulsion;
 use crate::atmosphere::isa;
 use crate::body::Body;
 use crate::error::Result;
+use crate::morph::Morphing;
 use nalgebra::{SVector, Vector3};
 
 /// The five-element longitudinal state $(u, w, q, \theta, h)$.

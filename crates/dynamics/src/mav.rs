@@ -21,10 +21,12 @@
 //! The lateral derivatives are the vortex-lattice values of the baseline geometry
 //! (`morph-panel`, example `avl_case` on the MAV's AVL description).
 
-use crate::aero::{LateralDerivatives, MorphState, TableAero};
-use crate::aircraft::{Aircraft, InertiaModel, Morphing, Propulsion};
+use crate::aero::{LateralDerivatives, TableAero};
+use crate::aircraft::{Aircraft, InertiaModel, Propulsion};
 use crate::body::{Body, Motion, Part};
-use crate::error::Result;
+use crate::coefficient::{Coefficient, Load, Variable};
+use crate::error::{DynamicsError, Result};
+use crate::morph::{MorphState, Morphing};
 use crate::schedule::Schedule;
 use crate::table::CoefficientTables;
 use crate::units::{FOOT, STANDARD_GRAVITY};
@@ -113,10 +115,36 @@ fn plate(mass: f64, length: f64, width: f64) -> Matrix3<f64> {
 }
 
 impl ThesisMav {
+    /// The index of the sweep (rad) among the morph parameters.
+    pub const SWEEP: usize = 0;
+    /// The index of the span change (fraction of the full extension) among the morph parameters.
+    pub const SPAN: usize = 1;
+
+    /// The morph state of a sweep (rad) and span change (fraction).
+    pub fn morph(sweep: f64, span: f64) -> MorphState {
+        MorphState::from([sweep, span])
+    }
+
+    /// The sweep and span change of a morph state; an error for a state of another dimension.
+    pub fn parameters(state: &MorphState) -> Result<(f64, f64)> {
+        match state.values() {
+            [sweep, span] => Ok((*sweep, *span)),
+            other => Err(DynamicsError::MorphDimension { expected: 2, found: other.len() }),
+        }
+    }
+
+    /// The morph schedules of a sweep and a span change.
+    pub fn morphing(sweep: Schedule, span: Schedule) -> Morphing {
+        Morphing::from([sweep, span])
+    }
+
     /// The body (its parts moving with the morph schedules), with its origin at the centre of
     /// gravity of the baseline (unswept, unextended) state.
     pub fn body(&self, morphing: &Morphing) -> Result<Body> {
-        Body::new(self.parts(morphing.sweep, [morphing.span, morphing.span], self.baseline_cg()?)?)
+        let [sweep, span] = [Self::SWEEP, Self::SPAN]
+            .map(|k| morphing.schedule(k).ok_or(DynamicsError::MorphDimension { expected: 2, found: morphing.len() }));
+        let span = span?;
+        Body::new(self.parts(sweep?, [span, span], self.baseline_cg()?)?)
     }
 
     /// The body with its tip sections extended on their own schedules, right and left (span
@@ -191,23 +219,32 @@ impl ThesisMav {
     /// The reference area, chord and span of the wing at a morph state: streamwise sections on
     /// spars of length $l = l_0 + \Delta l\\,s$ swept by Λ give $b = 2l\cos\Lambda$ and $S = c\\,b$.
     pub fn reference(&self, morph: &MorphState) -> [f64; 3] {
-        let span = 2.0 * (self.semispan + self.extension * morph.span) * morph.sweep.cos();
+        let (sweep, span) = (morph.get(Self::SWEEP).unwrap_or(0.0), morph.get(Self::SPAN).unwrap_or(0.0));
+        let span = 2.0 * (self.semispan + self.extension * span) * sweep.cos();
         [self.chord * span, self.chord, span]
     }
 
     /// The SURFACES tables with the reference quantities added at every node.
     pub fn aero(&self) -> Result<TableAero> {
         let mut tables = CoefficientTables::thesis();
-        let (sweeps, spans) = (tables.sweep_grid().to_vec(), tables.span_grid().to_vec());
-        for (k, name) in ["S_ref", "c_ref", "b_ref"].iter().enumerate() {
-            let values = sweeps
-                .iter()
-                .flat_map(|&sweep| spans.iter().map(move |&span| (sweep, span)))
-                .map(|(sweep, span)| self.reference(&MorphState { sweep, span })[k])
-                .collect();
-            tables.insert(name, values)?;
+        let nodes = tables.node_states();
+        for (k, key) in [Coefficient::ReferenceArea, Coefficient::ReferenceChord, Coefficient::ReferenceSpan]
+            .into_iter()
+            .enumerate()
+        {
+            tables.insert(key, nodes.iter().map(|m| self.reference(m)[k]).collect())?;
         }
-        TableAero::new(tables, self.cd0, self.cm0, self.reference(&MorphState::default()), self.lateral)
+        TableAero::new(tables, self.reference(&Self::morph(0.0, 0.0)), &self.constants())
+    }
+
+    /// The coefficients the tables do not hold: $C_{D0}$, $C_{m0}$ and the lateral derivatives.
+    pub fn constants(&self) -> Vec<(Coefficient, f64)> {
+        let mut c = vec![
+            (Coefficient::of(Load::Drag, Variable::Constant), self.cd0),
+            (Coefficient::of(Load::Pitch, Variable::Constant), self.cm0),
+        ];
+        c.extend(self.lateral.constants());
+        c
     }
 
     /// The six-degree-of-freedom aircraft with table aerodynamics.
@@ -237,7 +274,7 @@ mod tests {
     fn mass_and_cg_move_with_the_morph() {
         let mav = ThesisMav::default();
         let body = |sweep: f64, span: f64| {
-            mav.body(&Morphing::fixed(MorphState { sweep, span }).unwrap()).unwrap().mass_state(0.0)
+            mav.body(&Morphing::fixed(MorphState::from([sweep, span])).unwrap()).unwrap().mass_state(0.0)
         };
         let base = body(0.0, 0.0);
         assert_relative_eq!(base.mass, 2.0, epsilon = 1e-12);
@@ -248,7 +285,7 @@ mod tests {
         let extended = body(0.0, 1.0);
         assert!(extended.inertia[(0, 0)] > base.inertia[(0, 0)]);
         assert_relative_eq!(extended.inertia[(1, 1)], base.inertia[(1, 1)], epsilon = 1e-12);
-        let [s, _, b] = mav.reference(&MorphState { sweep: 0.0, span: 1.0 });
+        let [s, _, b] = mav.reference(&MorphState::from([0.0, 1.0]));
         assert_relative_eq!(b / FOOT, 4.1, epsilon = 1e-12);
         assert_relative_eq!(s / (FOOT * FOOT), 4.1, epsilon = 1e-12);
     }

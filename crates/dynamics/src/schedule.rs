@@ -68,6 +68,9 @@ pub struct Schedule {
 }
 
 impl Schedule {
+    /// A parameter held at zero.
+    pub const STILL: Schedule = Schedule { from: 0.0, to: 0.0, start: 0.0, duration: 1.0, profile: Profile::Linear };
+
     /// A parameter that never moves.
     pub fn constant(value: f64) -> Result<Self> {
         Ok(Self {

@@ -1,8 +1,15 @@
-//! Coefficient tables over a rectangular morph grid (sweep × span change), with bilinear
-//! interpolation: exact at the nodes, continuous between them; outside the grid an error, or a
-//! clamp when the caller asks for one.
+//! Coefficient tables over a rectangular grid of any number of morph parameters (none to
+//! [`MAX_PARAMETERS`]), with multilinear interpolation: exact at the nodes, continuous between them,
+//! exact for functions linear in each parameter; outside the grid an error, or a clamp when the
+//! caller asks for one.
+//!
+//! Tables are keyed by [`Coefficient`]; the control derivatives' indices refer to the tables'
+//! control list ([`CoefficientTables::controls`]). Values are stored row-major: the last axis
+//! varies fastest.
 
+use crate::coefficient::Coefficient;
 use crate::error::{DynamicsError, Result};
+use crate::morph::{MorphState, MAX_PARAMETERS};
 use std::collections::BTreeMap;
 
 /// What a lookup outside the grid does.
@@ -15,45 +22,228 @@ pub enum Bounds {
     Clamp,
 }
 
-/// Named tables on one grid: table `k` holds `data[k][i * span.len() + j]` at `(sweep[i], span[j])`;
-/// the names are kept sorted.
+/// One axis of a grid: a named morph parameter and its strictly increasing values.
 #[derive(Debug, Clone, PartialEq)]
-pub struct CoefficientTables {
-    sweep: Vec<f64>,
-    span: Vec<f64>,
-    names: Vec<String>,
-    data: Vec<Vec<f64>>,
-    /// The step of each grid when it is uniform (indexed directly), found once.
-    steps: [Option<f64>; 2],
+pub struct Axis {
+    name: String,
+    values: Vec<f64>,
+    /// The step when the values are uniform (indexed directly), found once.
+    step: Option<f64>,
 }
 
-/// Where a point lies in the grid: its cell and the fractions across it, found once and used for
-/// every table.
+impl Axis {
+    /// An axis of two or more strictly increasing finite values.
+    pub fn new(name: &str, values: Vec<f64>) -> Result<Self> {
+        if values.len() < 2 || values.windows(2).any(|w| !(w[1] > w[0])) || values.iter().any(|v| !v.is_finite()) {
+            return Err(DynamicsError::TableGrid { axis: name.to_string() });
+        }
+        let step = uniform_step(&values);
+        Ok(Self { name: name.to_string(), values, step })
+    }
+
+    /// The parameter's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The values.
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+
+    /// The cell holding `x` and the fraction across it.
+    #[inline]
+    fn locate(&self, x: f64, bounds: Bounds) -> Result<(usize, f64)> {
+        let grid = &self.values;
+        let (lo, hi) = (grid[0], grid[grid.len() - 1]);
+        let tolerance = 1e-12 * (hi - lo);
+        let outside = || DynamicsError::OutsideTable { name: self.name.clone(), value: x, min: lo, max: hi };
+        let x = if x.is_nan() {
+            return Err(outside());
+        } else if x < lo - tolerance || x > hi + tolerance {
+            match bounds {
+                Bounds::Error => return Err(outside()),
+                Bounds::Clamp => x.clamp(lo, hi),
+            }
+        } else {
+            x.clamp(lo, hi)
+        };
+        // A uniform grid is indexed directly; others by bisection.
+        let last = grid.len() - 2;
+        Ok(match self.step {
+            Some(step) => {
+                let u = (x - lo) / step;
+                let i = (u as usize).min(last);
+                (i, u - i as f64)
+            }
+            None => {
+                let i = (grid.partition_point(|&g| g <= x).max(1) - 1).min(last);
+                (i, (x - grid[i]) / (grid[i + 1] - grid[i]))
+            }
+        })
+    }
+}
+
+/// A rectangular grid over one to [`MAX_PARAMETERS`] axes, its nodes numbered row-major (the last
+/// axis fastest): what tables, and anything else laid over the morph space, interpolate on.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid {
+    axes: Vec<Axis>,
+    /// The offset of one step along each axis in the node numbering.
+    strides: Vec<usize>,
+}
+
+impl Grid {
+    /// The grid of `axes` (at most [`MAX_PARAMETERS`] of them; none for an aircraft that does not
+    /// morph, whose one node holds its constant coefficients).
+    pub fn new(axes: Vec<Axis>) -> Result<Self> {
+        if axes.len() > MAX_PARAMETERS {
+            return Err(DynamicsError::TableGrid { axis: format!("list ({} axes, at most 8)", axes.len()) });
+        }
+        let mut strides = vec![1; axes.len()];
+        for k in (1..axes.len()).rev() {
+            strides[k - 1] = strides[k] * axes[k].values.len();
+        }
+        Ok(Self { axes, strides })
+    }
+
+    /// The two-parameter grid of the thesis: `sweep` (rad) × `span` (change, fraction).
+    pub fn sweep_span(sweep: Vec<f64>, span: Vec<f64>) -> Result<Self> {
+        Self::new(vec![Axis::new("sweep", sweep)?, Axis::new("span", span)?])
+    }
+
+    /// The axes.
+    pub fn axes(&self) -> &[Axis] {
+        &self.axes
+    }
+
+    /// The number of nodes.
+    pub fn node_count(&self) -> usize {
+        self.axes.iter().map(|a| a.values.len()).product()
+    }
+
+    /// The number of a node from its per-axis indices; `None` outside the grid.
+    pub fn node(&self, indices: &[usize]) -> Option<usize> {
+        if indices.len() != self.axes.len() || indices.iter().zip(&self.axes).any(|(&i, a)| i >= a.values.len()) {
+            return None;
+        }
+        Some(indices.iter().zip(&self.strides).map(|(i, s)| i * s).sum())
+    }
+
+    /// The morph state of every node, in node order.
+    pub fn node_states(&self) -> Vec<MorphState> {
+        (0..self.node_count())
+            .map(|n| {
+                let mut values = [0.0; MAX_PARAMETERS];
+                for (v, (a, s)) in values.iter_mut().zip(self.axes.iter().zip(&self.strides)) {
+                    *v = a.values[(n / s) % a.values.len()];
+                }
+                MorphState::new(&values[..self.axes.len()]).expect("a grid has at most MAX_PARAMETERS axes")
+            })
+            .collect()
+    }
+
+    /// The cell holding a morph state, which must have one value per axis.
+    #[inline]
+    pub fn cell(&self, morph: &MorphState, bounds: Bounds) -> Result<Cell> {
+        if morph.len() != self.axes.len() {
+            return Err(DynamicsError::MorphDimension { expected: self.axes.len(), found: morph.len() });
+        }
+        let mut cell = Cell { base: 0, active: 0, strides: [0; MAX_PARAMETERS], fractions: [0.0; MAX_PARAMETERS] };
+        for ((axis, &stride), &x) in self.axes.iter().zip(&self.strides).zip(morph.values()) {
+            let (i, t) = axis.locate(x, bounds)?;
+            cell.base += i * stride;
+            // An axis the point sits on a node of adds nothing but a factor of one.
+            if t != 0.0 {
+                cell.strides[cell.active] = stride;
+                cell.fractions[cell.active] = t;
+                cell.active += 1;
+            }
+        }
+        Ok(cell)
+    }
+}
+
+/// Tables on one grid, keyed by coefficient and kept sorted by key.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CoefficientTables {
+    grid: Grid,
+    controls: Vec<String>,
+    keys: Vec<Coefficient>,
+    data: Vec<Vec<f64>>,
+}
+
+/// Where a point lies in a grid: the first node of its cell and, for each axis the point is not
+/// on a node of, the step to the next node and the fraction across; found once and used for every
+/// table.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Cell {
-    /// Offsets of the cell's four nodes in a table's values.
-    nodes: [usize; 4],
-    /// Their bilinear weights.
-    weights: [f64; 4],
+    base: usize,
+    active: usize,
+    strides: [usize; MAX_PARAMETERS],
+    fractions: [f64; MAX_PARAMETERS],
+}
+
+impl Cell {
+    /// The nodes the point's value is made of, with their multilinear weights, the first axis's bit
+    /// the most significant (the order of a nested loop over the axes).
+    #[inline]
+    pub fn corners(&self) -> impl Iterator<Item = (usize, f64)> + '_ {
+        let m = self.active;
+        (0..1usize << m).map(move |c| {
+            let (mut node, mut weight) = (self.base, 1.0);
+            for k in 0..m {
+                if c >> (m - 1 - k) & 1 == 1 {
+                    node += self.strides[k];
+                    weight *= self.fractions[k];
+                } else {
+                    weight *= 1.0 - self.fractions[k];
+                }
+            }
+            (node, weight)
+        })
+    }
 }
 
 /// Several tables stored node by node, so one cell interpolates them all in one pass
 /// ([`CoefficientTables::pack`]).
 #[derive(Debug, Clone, PartialEq)]
-pub struct Packed<const N: usize> {
-    nodes: Vec<[f64; N]>,
+pub struct Packed {
+    width: usize,
+    nodes: Vec<f64>,
 }
 
-impl<const N: usize> Packed<N> {
-    /// The packed values interpolated bilinearly in `cell` (a cell of the tables they were packed from).
+impl Packed {
+    /// The number of values per node.
     #[inline]
-    pub fn at(&self, cell: &Cell) -> [f64; N] {
-        let mut out = [0.0; N];
-        for (&k, &w) in cell.nodes.iter().zip(&cell.weights) {
-            for (o, v) in out.iter_mut().zip(&self.nodes[k]) {
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// The packed values interpolated in `cell` (a cell of the tables they were packed from) into
+    /// the first [`Self::width`] elements of `out`, which must hold that many.
+    #[inline]
+    pub fn at_into(&self, cell: &Cell, out: &mut [f64]) {
+        let out = &mut out[..self.width];
+        let mut corners = cell.corners();
+        // The first corner sets the sum (as adding to zero would), the others add to it.
+        if let Some((node, w)) = corners.next() {
+            for (o, v) in out.iter_mut().zip(&self.nodes[node * self.width..]) {
+                *o = w * v;
+            }
+        }
+        for (node, w) in corners {
+            for (o, v) in out.iter_mut().zip(&self.nodes[node * self.width..]) {
                 *o += w * v;
             }
         }
+    }
+
+    /// The packed values interpolated in `cell`, for packs of exactly `N` values.
+    #[inline]
+    pub fn at<const N: usize>(&self, cell: &Cell) -> [f64; N] {
+        let mut out = [0.0; N];
+        self.at_into(cell, &mut out);
         out
     }
 }
@@ -63,104 +253,135 @@ impl<const N: usize> Packed<N> {
 pub const THESIS_SURFACES_CSV: &str = include_str!("../data/thesis_surfaces_tables.csv");
 
 impl CoefficientTables {
-    /// Tables on the grid `sweep` (rad) × `span` (fraction), both strictly increasing with at least two
-    /// points each.
-    pub fn new(sweep: Vec<f64>, span: Vec<f64>) -> Result<Self> {
-        for (name, axis) in [("sweep", &sweep), ("span", &span)] {
-            if axis.len() < 2 || axis.windows(2).any(|w| !(w[1] > w[0])) || axis.iter().any(|v| !v.is_finite()) {
-                return Err(DynamicsError::TableGrid { axis: name });
-            }
-        }
-        let steps = [uniform_step(&sweep), uniform_step(&span)];
-        Ok(Self { sweep, span, names: Vec::new(), data: Vec::new(), steps })
+    /// Empty tables on `grid`, with no controls.
+    pub fn new(grid: Grid) -> Self {
+        Self { grid, controls: Vec::new(), keys: Vec::new(), data: Vec::new() }
     }
 
-    /// Adds (or replaces) a table, row-major over (sweep, span).
-    pub fn insert(&mut self, name: &str, values: Vec<f64>) -> Result<()> {
-        if values.len() != self.sweep.len() * self.span.len() || values.iter().any(|v| !v.is_finite()) {
+    /// The same tables with the control list the control derivatives refer to.
+    pub fn with_controls(mut self, controls: Vec<String>) -> Result<Self> {
+        if let Some(k) = self.keys.iter().find_map(|key| control_of(key).filter(|&k| k >= controls.len())) {
+            return Err(DynamicsError::MissingTable { name: format!("control #{k} of a table") });
+        }
+        self.controls = controls;
+        Ok(self)
+    }
+
+    /// The grid.
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+
+    /// The grid's axes.
+    pub fn axes(&self) -> &[Axis] {
+        &self.grid.axes
+    }
+
+    /// The control names [`crate::coefficient::Variable::Control`] indices refer to.
+    pub fn controls(&self) -> &[String] {
+        &self.controls
+    }
+
+    /// The number of grid nodes.
+    pub fn node_count(&self) -> usize {
+        self.grid.node_count()
+    }
+
+    /// Adds (or replaces) a table, row-major over the axes (last fastest).
+    pub fn insert(&mut self, key: Coefficient, values: Vec<f64>) -> Result<()> {
+        if values.len() != self.node_count() || values.iter().any(|v| !v.is_finite()) {
             return Err(DynamicsError::TableValues {
-                name: name.to_string(),
-                expected: self.sweep.len() * self.span.len(),
+                name: self.name(&key),
+                expected: self.node_count(),
                 found: values.len(),
                 non_finite: values.iter().filter(|v| !v.is_finite()).count(),
             });
         }
-        match self.names.binary_search_by(|n| n.as_str().cmp(name)) {
+        if let Some(k) = control_of(&key).filter(|&k| k >= self.controls.len()) {
+            return Err(DynamicsError::MissingTable { name: format!("control #{k} for {}", self.name(&key)) });
+        }
+        match self.keys.binary_search(&key) {
             Ok(k) => self.data[k] = values,
             Err(k) => {
-                self.names.insert(k, name.to_string());
+                self.keys.insert(k, key);
                 self.data.insert(k, values);
             }
         }
         Ok(())
     }
 
-    /// The sweep grid, rad.
-    pub fn sweep_grid(&self) -> &[f64] {
-        &self.sweep
+    /// The coefficients tabulated.
+    pub fn keys(&self) -> &[Coefficient] {
+        &self.keys
     }
 
-    /// The span grid, fraction.
-    pub fn span_grid(&self) -> &[f64] {
-        &self.span
+    /// A coefficient's name with this table's control names.
+    pub fn name(&self, key: &Coefficient) -> String {
+        key.name(&self.controls)
     }
 
-    /// The names of the tables.
-    pub fn names(&self) -> impl Iterator<Item = &str> {
-        self.names.iter().map(String::as_str)
+    /// The coefficient a name names, with this table's control names.
+    pub fn key(&self, name: &str) -> Option<Coefficient> {
+        Coefficient::parse(name, &self.controls)
     }
 
-    /// Whether a table of that name exists.
-    pub fn has(&self, name: &str) -> bool {
-        self.index(name).is_some()
+    /// Whether a table of that coefficient exists.
+    pub fn has(&self, key: &Coefficient) -> bool {
+        self.index(key).is_some()
     }
 
-    /// The value at a node.
-    pub fn node(&self, name: &str, i: usize, j: usize) -> Option<f64> {
-        self.data[self.index(name)?].get(i * self.span.len() + j).copied()
+    /// The position of a coefficient's table, for [`Self::value`].
+    pub fn index(&self, key: &Coefficient) -> Option<usize> {
+        self.keys.binary_search(key).ok()
     }
 
-    /// Bilinear interpolation of table `name` at (sweep, span).
-    pub fn at(&self, name: &str, sweep: f64, span: f64, bounds: Bounds) -> Result<f64> {
-        let k = self.index(name).ok_or_else(|| DynamicsError::MissingTable { name: name.to_string() })?;
-        Ok(self.value(k, &self.cell(sweep, span, bounds)?))
+    /// The value at the node with these per-axis indices.
+    pub fn node(&self, key: &Coefficient, indices: &[usize]) -> Option<f64> {
+        self.data[self.index(key)?].get(self.grid.node(indices)?).copied()
     }
 
-    /// The position of table `name`, for [`Self::value`].
-    pub fn index(&self, name: &str) -> Option<usize> {
-        self.names.binary_search_by(|n| n.as_str().cmp(name)).ok()
+    /// A table's values, row-major.
+    pub fn values(&self, key: &Coefficient) -> Option<&[f64]> {
+        Some(&self.data[self.index(key)?])
     }
 
-    /// The tables `names` packed node by node, the constant `defaults[k]` standing in at every node
-    /// where there is no table `names[k]`.
-    pub fn pack<const N: usize>(&self, names: [&str; N], defaults: [f64; N]) -> Packed<N> {
-        let columns = names.map(|name| self.index(name));
-        let nodes = (0..self.sweep.len() * self.span.len())
-            .map(|node| std::array::from_fn(|k| columns[k].map_or(defaults[k], |c| self.data[c][node])))
+    /// The interpolated value of a coefficient's table at a morph state.
+    pub fn at(&self, key: &Coefficient, morph: &MorphState, bounds: Bounds) -> Result<f64> {
+        let k = self.index(key).ok_or_else(|| DynamicsError::MissingTable { name: self.name(key) })?;
+        Ok(self.value(k, &self.cell(morph, bounds)?))
+    }
+
+    /// The morph state of every node, row-major (the order of a table's values).
+    pub fn node_states(&self) -> Vec<MorphState> {
+        self.grid.node_states()
+    }
+
+    /// The tables `keys` packed node by node, the constant `defaults[k]` standing in at every node
+    /// where there is no table of `keys[k]`.
+    pub fn pack(&self, keys: &[Coefficient], defaults: &[f64]) -> Packed {
+        let columns: Vec<Option<usize>> = keys.iter().map(|key| self.index(key)).collect();
+        let nodes = (0..self.node_count())
+            .flat_map(|node| columns.iter().zip(defaults).map(move |(c, d)| c.map_or(*d, |c| self.data[c][node])))
             .collect();
-        Packed { nodes }
+        Packed { width: keys.len(), nodes }
     }
 
-    /// The cell holding (sweep, span).
+    /// The cell holding a morph state, which must have one value per axis.
     #[inline]
-    pub fn cell(&self, sweep: f64, span: f64, bounds: Bounds) -> Result<Cell> {
-        let (i, s) = locate("sweep", &self.sweep, self.steps[0], sweep, bounds)?;
-        let (j, t) = locate("span", &self.span, self.steps[1], span, bounds)?;
-        let n = self.span.len();
-        Ok(Cell {
-            nodes: [i * n + j, i * n + j + 1, (i + 1) * n + j, (i + 1) * n + j + 1],
-            weights: [(1.0 - s) * (1.0 - t), (1.0 - s) * t, s * (1.0 - t), s * t],
-        })
+    pub fn cell(&self, morph: &MorphState, bounds: Bounds) -> Result<Cell> {
+        self.grid.cell(morph, bounds)
     }
 
-    /// Bilinear interpolation of table `index` in `cell`.
+    /// Multilinear interpolation of table `index` in `cell`.
     pub fn value(&self, index: usize, cell: &Cell) -> f64 {
         let values = &self.data[index];
-        cell.nodes.iter().zip(&cell.weights).map(|(&k, w)| w * values[k]).sum()
+        cell.corners().map(|(k, w)| w * values[k]).sum()
     }
 
     /// Reads the thesis's CSV layout: `coefficient,sweep_deg,span_0pct,…,span_100pct` after `#`
-    /// comment lines; sweep in degrees and span change in percent become radians and fractions.
+    /// comment lines; sweep in degrees and span change in percent become radians and fractions, on
+    /// the axes `sweep` and `span`. Control derivatives name their control (`CL_delta_elevator`),
+    /// and the controls are listed in the order they first appear.
     pub fn from_thesis_csv(text: &str) -> Result<Self> {
         let csv = |line: usize, problem: &'static str| DynamicsError::TableCsv { line, problem };
         let mut lines = text
@@ -175,51 +396,78 @@ impl CoefficientTables {
             .map(|h| h.trim().trim_start_matches("span_").trim_end_matches("pct").parse::<f64>().map(|p| p / 100.0))
             .collect::<std::result::Result<_, _>>()
             .map_err(|_| csv(header_line, "the header's span columns must read span_<percent>pct"))?;
-        let mut rows: BTreeMap<String, Vec<(f64, Vec<f64>)>> = BTreeMap::new();
+        // Per coefficient: the line it first appears on, and its (sweep, values) rows.
+        type Rows = (usize, Vec<(f64, Vec<f64>)>);
+        let mut rows: BTreeMap<String, Rows> = BTreeMap::new();
+        let mut controls: Vec<String> = Vec::new();
         for (number, line) in lines {
             let cells: Vec<&str> = line.split(',').map(str::trim).collect();
             let parse = |c: &str| c.parse::<f64>().map_err(|_| csv(number, "a cell is not a number"));
             if cells.len() != span.len() + 2 {
                 return Err(csv(number, "the row's cell count differs from the header's"));
             }
-            let values = cells[2..].iter().map(|c| parse(c)).collect::<Result<Vec<f64>>>()?;
-            rows.entry(cells[0].to_string()).or_default().push((parse(cells[1])?.to_radians(), values));
-        }
-        let sweep: Vec<f64> = rows.values().next().map(|r| r.iter().map(|(s, _)| *s).collect()).unwrap_or_default();
-        let mut tables = Self::new(sweep.clone(), span)?;
-        for (name, r) in rows {
-            if r.iter().map(|(s, _)| *s).collect::<Vec<_>>() != sweep {
-                return Err(DynamicsError::TableGrid { axis: "sweep (the same for every table)" });
+            if let Some(control) = Coefficient::control_in(cells[0]) {
+                if !controls.iter().any(|c| c == control) {
+                    controls.push(control.to_string());
+                }
             }
-            tables.insert(&name, r.into_iter().flat_map(|(_, v)| v).collect())?;
+            let values = cells[2..].iter().map(|c| parse(c)).collect::<Result<Vec<f64>>>()?;
+            rows.entry(cells[0].to_string())
+                .or_insert((number, Vec::new()))
+                .1
+                .push((parse(cells[1])?.to_radians(), values));
+        }
+        let sweep: Vec<f64> =
+            rows.values().next().map(|(_, r)| r.iter().map(|(s, _)| *s).collect()).unwrap_or_default();
+        let mut tables = Self::new(Grid::sweep_span(sweep.clone(), span)?).with_controls(controls)?;
+        for (name, (line, r)) in rows {
+            if r.iter().map(|(s, _)| *s).collect::<Vec<_>>() != sweep {
+                return Err(DynamicsError::TableGrid { axis: "sweep (the same for every table)".into() });
+            }
+            let key = tables.key(&name).ok_or(csv(line, "the first cell names no coefficient"))?;
+            tables.insert(key, r.into_iter().flat_map(|(_, v)| v).collect())?;
         }
         Ok(tables)
     }
 
-    /// The tables in the layout [`Self::from_thesis_csv`] reads (sweep in degrees, span change in
-    /// percent), after `#`-prefixed `header` lines that say where the numbers come from.
-    pub fn to_thesis_csv(&self, header: &str) -> String {
+    /// Two-parameter tables in the layout [`Self::from_thesis_csv`] reads (first axis in degrees,
+    /// second in percent), after `#`-prefixed `header` lines that say where the numbers come from;
+    /// an error for tables of another dimension.
+    pub fn to_thesis_csv(&self, header: &str) -> Result<String> {
+        let [sweep, span] = self.axes() else {
+            return Err(DynamicsError::MorphDimension { expected: 2, found: self.axes().len() });
+        };
         let mut s: String = header.lines().map(|l| format!("# {l}\n")).collect();
         s.push_str("coefficient,sweep_deg");
-        for span in &self.span {
-            s.push_str(&format!(",span_{:.0}pct", span * 100.0));
+        for v in &span.values {
+            s.push_str(&format!(",span_{:.0}pct", v * 100.0));
         }
         s.push('\n');
-        for (name, values) in self.names.iter().zip(&self.data) {
-            for (i, sweep) in self.sweep.iter().enumerate() {
-                s.push_str(&format!("{name},{:.6}", sweep.to_degrees()));
-                for j in 0..self.span.len() {
-                    s.push_str(&format!(",{:.9e}", values[i * self.span.len() + j]));
+        let n = span.values.len();
+        for (key, values) in self.keys.iter().zip(&self.data) {
+            let name = self.name(key);
+            for (i, v) in sweep.values.iter().enumerate() {
+                s.push_str(&format!("{name},{:.6}", v.to_degrees()));
+                for value in &values[i * n..(i + 1) * n] {
+                    s.push_str(&format!(",{value:.9e}"));
                 }
                 s.push('\n');
             }
         }
-        s
+        Ok(s)
     }
 
     /// The thesis's SURFACES tables.
     pub fn thesis() -> Self {
         Self::from_thesis_csv(THESIS_SURFACES_CSV).expect("the shipped tables parse")
+    }
+}
+
+/// The control index of a control derivative's key.
+fn control_of(key: &Coefficient) -> Option<usize> {
+    match key {
+        Coefficient::Load { per: crate::coefficient::Variable::Control(k), .. } => Some(*k),
+        _ => None,
     }
 }
 
@@ -229,102 +477,109 @@ fn uniform_step(grid: &[f64]) -> Option<f64> {
     grid.windows(2).all(|w| ((w[1] - w[0]) - step).abs() <= 1e-9 * step).then_some(step)
 }
 
-/// The cell of `grid` (uniform with `step`, when given) holding `x`, and the fraction across it.
-#[inline]
-fn locate(name: &str, grid: &[f64], step: Option<f64>, x: f64, bounds: Bounds) -> Result<(usize, f64)> {
-    let (lo, hi) = (grid[0], grid[grid.len() - 1]);
-    let tolerance = 1e-12 * (hi - lo);
-    let x = if x.is_nan() {
-        return Err(DynamicsError::OutsideTable { name: name.into(), value: x, min: lo, max: hi });
-    } else if x < lo - tolerance || x > hi + tolerance {
-        match bounds {
-            Bounds::Error => return Err(DynamicsError::OutsideTable { name: name.into(), value: x, min: lo, max: hi }),
-            Bounds::Clamp => x.clamp(lo, hi),
-        }
-    } else {
-        x.clamp(lo, hi)
-    };
-    // A uniform grid (the thesis's) is indexed directly; others by bisection.
-    let last = grid.len() - 2;
-    Ok(match step {
-        Some(step) => {
-            let u = (x - lo) / step;
-            let i = (u as usize).min(last);
-            (i, u - i as f64)
-        }
-        None => {
-            let i = (grid.partition_point(|&g| g <= x).max(1) - 1).min(last);
-            (i, (x - grid[i]) / (grid[i + 1] - grid[i]))
-        }
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::coefficient::{Load, Variable};
     use approx::assert_relative_eq;
+
+    const CL_ALPHA: Coefficient = Coefficient::of(Load::Lift, Variable::Alpha);
+    const CM_Q: Coefficient = Coefficient::of(Load::Pitch, Variable::PitchRate);
+    const F: Coefficient = Coefficient::of(Load::Lift, Variable::Constant);
+
+    fn two(x: f64, y: f64) -> MorphState {
+        MorphState::from([x, y])
+    }
 
     #[test]
     fn thesis_tables_are_exact_at_nodes() {
         let t = CoefficientTables::thesis();
-        assert_eq!(t.sweep_grid().len(), 7);
-        assert_eq!(t.span_grid().len(), 11);
+        assert_eq!(t.axes()[0].values().len(), 7);
+        assert_eq!(t.axes()[1].values().len(), 11);
         // Table 2.3: C_Lα = 3.962 at the baseline, 3.641 at 30° and full span.
-        assert_relative_eq!(t.at("CL_alpha", 0.0, 0.0, Bounds::Error).unwrap(), 3.962);
-        assert_relative_eq!(t.at("CL_alpha", 30f64.to_radians(), 1.0, Bounds::Error).unwrap(), 3.641, epsilon = 1e-12);
-        assert_eq!(t.names().count(), 8);
+        assert_relative_eq!(t.at(&CL_ALPHA, &two(0.0, 0.0), Bounds::Error).unwrap(), 3.962);
+        assert_relative_eq!(
+            t.at(&CL_ALPHA, &two(30f64.to_radians(), 1.0), Bounds::Error).unwrap(),
+            3.641,
+            epsilon = 1e-12
+        );
+        assert_eq!(t.keys().len(), 8);
+        assert_eq!(t.controls(), &["elevator".to_string()]);
+        assert!(t.has(&Coefficient::of(Load::Pitch, Variable::Control(0))));
     }
 
     #[test]
     fn non_uniform_grids_are_searched() {
-        let mut t = CoefficientTables::new(vec![0.0, 0.1, 1.0], vec![0.0, 2.0]).unwrap();
+        let mut t = CoefficientTables::new(Grid::sweep_span(vec![0.0, 0.1, 1.0], vec![0.0, 2.0]).unwrap());
         // f(x, y) = 3x + y, linear, so bilinear interpolation reproduces it in every cell.
-        t.insert("f", vec![0.0, 2.0, 0.3, 2.3, 3.0, 5.0]).unwrap();
+        t.insert(F, vec![0.0, 2.0, 0.3, 2.3, 3.0, 5.0]).unwrap();
         for x in [0.05, 0.1, 0.4, 0.99] {
-            assert_relative_eq!(t.at("f", x, 0.5, Bounds::Error).unwrap(), 3.0 * x + 0.5, epsilon = 1e-14);
+            assert_relative_eq!(t.at(&F, &two(x, 0.5), Bounds::Error).unwrap(), 3.0 * x + 0.5, epsilon = 1e-14);
         }
     }
 
     #[test]
     fn packed_tables_match_each_table_and_default_the_absent() {
         let t = CoefficientTables::thesis();
-        let packed = t.pack(["CL_alpha", "missing", "Cm_q"], [0.0, 0.25, 0.0]);
-        let (sweep, span) = (12f64.to_radians(), 0.37);
-        let values = packed.at(&t.cell(sweep, span, Bounds::Error).unwrap());
-        assert_relative_eq!(values[0], t.at("CL_alpha", sweep, span, Bounds::Error).unwrap(), epsilon = 1e-15);
+        let absent = Coefficient::of(Load::Yaw, Variable::Beta);
+        let packed = t.pack(&[CL_ALPHA, absent, CM_Q], &[0.0, 0.25, 0.0]);
+        let m = two(12f64.to_radians(), 0.37);
+        let values: [f64; 3] = packed.at(&t.cell(&m, Bounds::Error).unwrap());
+        assert_relative_eq!(values[0], t.at(&CL_ALPHA, &m, Bounds::Error).unwrap(), epsilon = 1e-15);
         assert_relative_eq!(values[1], 0.25, epsilon = 1e-15);
-        assert_relative_eq!(values[2], t.at("Cm_q", sweep, span, Bounds::Error).unwrap(), epsilon = 1e-14);
+        assert_relative_eq!(values[2], t.at(&CM_Q, &m, Bounds::Error).unwrap(), epsilon = 1e-14);
     }
 
     #[test]
     fn csv_round_trip() {
         let t = CoefficientTables::thesis();
-        let back = CoefficientTables::from_thesis_csv(&t.to_thesis_csv("round trip")).unwrap();
-        for name in t.names() {
-            for i in 0..7 {
-                for j in 0..11 {
-                    assert_relative_eq!(
-                        back.node(name, i, j).unwrap(),
-                        t.node(name, i, j).unwrap(),
-                        max_relative = 1e-9
-                    );
-                }
+        let back = CoefficientTables::from_thesis_csv(&t.to_thesis_csv("round trip").unwrap()).unwrap();
+        assert_eq!(back.keys(), t.keys());
+        for key in t.keys() {
+            for (a, b) in back.values(key).unwrap().iter().zip(t.values(key).unwrap()) {
+                assert_relative_eq!(a, b, max_relative = 1e-9);
             }
         }
-        assert_relative_eq!(back.sweep_grid()[6], t.sweep_grid()[6], max_relative = 1e-9);
+        assert_relative_eq!(back.axes()[0].values()[6], t.axes()[0].values()[6], max_relative = 1e-9);
     }
 
     #[test]
     fn bilinear_between_nodes_and_errors_outside() {
-        let mut t = CoefficientTables::new(vec![0.0, 1.0], vec![0.0, 2.0]).unwrap();
-        t.insert("f", vec![1.0, 3.0, 5.0, 11.0]).unwrap();
+        let mut t = CoefficientTables::new(Grid::sweep_span(vec![0.0, 1.0], vec![0.0, 2.0]).unwrap());
+        t.insert(F, vec![1.0, 3.0, 5.0, 11.0]).unwrap();
         // f(x, y) = 1 + y + 4x + 2xy: bilinear, so reproduced exactly.
-        assert_relative_eq!(t.at("f", 0.25, 0.5, Bounds::Error).unwrap(), 1.0 + 0.5 + 1.0 + 0.25, epsilon = 1e-14);
-        assert!(matches!(t.at("f", 1.5, 0.5, Bounds::Error), Err(DynamicsError::OutsideTable { .. })));
-        assert_relative_eq!(t.at("f", 1.5, 0.5, Bounds::Clamp).unwrap(), t.at("f", 1.0, 0.5, Bounds::Error).unwrap());
-        assert!(t.at("f", f64::NAN, 0.5, Bounds::Clamp).is_err());
-        assert!(t.at("g", 0.5, 0.5, Bounds::Error).is_err());
-        assert!(CoefficientTables::new(vec![0.0], vec![0.0, 1.0]).is_err());
-        assert!(t.insert("short", vec![1.0]).is_err());
+        assert_relative_eq!(t.at(&F, &two(0.25, 0.5), Bounds::Error).unwrap(), 1.0 + 0.5 + 1.0 + 0.25, epsilon = 1e-14);
+        assert!(matches!(t.at(&F, &two(1.5, 0.5), Bounds::Error), Err(DynamicsError::OutsideTable { .. })));
+        assert_relative_eq!(
+            t.at(&F, &two(1.5, 0.5), Bounds::Clamp).unwrap(),
+            t.at(&F, &two(1.0, 0.5), Bounds::Error).unwrap()
+        );
+        assert!(t.at(&F, &two(f64::NAN, 0.5), Bounds::Clamp).is_err());
+        assert!(t.at(&CL_ALPHA, &two(0.5, 0.5), Bounds::Error).is_err());
+        assert!(matches!(
+            t.at(&F, &MorphState::from([0.5]), Bounds::Error),
+            Err(DynamicsError::MorphDimension { expected: 2, found: 1 })
+        ));
+        assert!(Grid::sweep_span(vec![0.0], vec![0.0, 1.0]).is_err());
+        assert!(t.insert(F, vec![1.0]).is_err());
+        assert!(t.insert(Coefficient::of(Load::Lift, Variable::Control(0)), vec![0.0; 4]).is_err());
+    }
+
+    #[test]
+    fn trilinear_reproduces_a_function_linear_in_each_parameter() {
+        let axes = vec![
+            Axis::new("a", vec![0.0, 1.0, 3.0]).unwrap(),
+            Axis::new("b", vec![-1.0, 1.0]).unwrap(),
+            Axis::new("c", vec![0.0, 0.5, 1.0, 1.5]).unwrap(),
+        ];
+        let mut t = CoefficientTables::new(Grid::new(axes).unwrap());
+        let f = |s: &MorphState| 1.0 + 2.0 * s[0] - s[1] + 0.5 * s[2] + s[0] * s[1] * s[2];
+        let values = t.node_states().iter().map(f).collect();
+        t.insert(F, values).unwrap();
+        assert_eq!(t.node(&F, &[2, 1, 3]), Some(f(&MorphState::from([3.0, 1.0, 1.5]))));
+        for p in [[0.3, -0.2, 0.7], [2.9, 0.99, 1.2], [1.0, 0.0, 0.25], [3.0, 1.0, 1.5]] {
+            let m = MorphState::from(p);
+            assert_relative_eq!(t.at(&F, &m, Bounds::Error).unwrap(), f(&m), epsilon = 1e-13);
+        }
     }
 }

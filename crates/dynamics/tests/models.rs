@@ -2,11 +2,13 @@
 //! property tests of the equations of motion.
 
 use approx::assert_relative_eq;
-use morph_dynamics_core::aero::{loads_from_coefficients, AeroInput, AeroLoads, AeroModel, Controls, MorphState};
-use morph_dynamics_core::aircraft::{Aircraft, InertiaModel, Morphing, Propulsion, State};
+use morph_dynamics_core::aero::{loads_from_coefficients, AeroInput, AeroLoads, AeroModel, Controls};
+use morph_dynamics_core::aircraft::{Aircraft, InertiaModel, Propulsion, State};
 use morph_dynamics_core::body::{check_inertia, Body, Motion, Part};
 use morph_dynamics_core::integrate::rk4;
 use morph_dynamics_core::longitudinal::{Longitudinal, LongitudinalState};
+use morph_dynamics_core::morph::MorphState;
+use morph_dynamics_core::morph::Morphing;
 use morph_dynamics_core::roll::RollModel;
 use morph_dynamics_core::schedule::{Profile, Schedule};
 use morph_dynamics_core::{DynamicsError, Result};
@@ -60,7 +62,7 @@ fn pitch_morphing_body() -> Body {
 fn longitudinal_equals_six_dof_in_the_plane() {
     let body = pitch_morphing_body();
     let propulsion = Propulsion { static_thrust: 6.0, thrust_per_speed: 0.0 };
-    let morphing = Morphing::fixed(MorphState::default()).unwrap();
+    let morphing = Morphing::fixed(MorphState::from([0.0, 0.0])).unwrap();
     let controls = Controls { elevator: 0.01, throttle: 0.4, ..Controls::default() };
     let six = Aircraft {
         body: body.clone(),
@@ -122,14 +124,19 @@ fn bad_inputs_are_typed_errors() {
     }])
     .is_err());
     assert!(matches!(Schedule::ramp(0.0, 1.0, 3.0, 2.0), Err(DynamicsError::Backwards { .. })));
-    let zero =
-        AeroInput::from_velocity(&Vector3::zeros(), Vector3::zeros(), 1.2, Controls::default(), MorphState::default());
+    let zero = AeroInput::from_velocity(
+        &Vector3::zeros(),
+        Vector3::zeros(),
+        1.2,
+        Controls::default(),
+        MorphState::from([0.0, 0.0]),
+    );
     assert!(matches!(zero, Err(DynamicsError::NoAirspeed { .. })));
     let six = Aircraft {
         body: pitch_morphing_body(),
         aero: LinearAero,
         propulsion: Propulsion { static_thrust: 0.0, thrust_per_speed: 0.0 },
-        morphing: Morphing::fixed(MorphState::default()).unwrap(),
+        morphing: Morphing::fixed(MorphState::from([0.0, 0.0])).unwrap(),
         gravity: 9.81,
         inertia_model: InertiaModel::MovingParts,
     };
@@ -194,7 +201,7 @@ proptest! {
 fn quaternion_and_euler_states_agree() {
     use morph_dynamics_core::aircraft::to_quaternion_state;
     use morph_dynamics_core::mav::{ThesisMav, CRUISE_ALTITUDE, CRUISE_SPEED};
-    let a = ThesisMav::default().aircraft(Morphing::fixed(MorphState { sweep: 0.2, span: 0.4 }).unwrap()).unwrap();
+    let a = ThesisMav::default().aircraft(Morphing::fixed(MorphState::from([0.2, 0.4])).unwrap()).unwrap();
     let controls =
         |t: f64| Controls { elevator: if t < 1.0 { -0.05 } else { 0.0 }, throttle: 0.3, aileron: 0.02, rudder: 0.0 };
     let mut x = State::zeros();
@@ -230,7 +237,7 @@ proptest! {
         args[field] = bad;
         prop_assert!(Schedule::ramp(args[0], args[1], args[2], args[3]).is_err());
         prop_assert!(Schedule::constant(bad).is_err());
-        let state = if field % 2 == 0 { MorphState { sweep: bad, span: 0.0 } } else { MorphState { sweep: 0.0, span: bad } };
+        let state = if field % 2 == 0 { MorphState::from([bad, 0.0]) } else { MorphState::from([0.0, bad]) };
         prop_assert!(Morphing::fixed(state).is_err());
         prop_assert!(morph_dynamics_core::atmosphere::isa(bad).is_err());
     }
