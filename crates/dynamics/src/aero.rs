@@ -201,29 +201,18 @@ pub struct TableAero {
     bounds: Bounds,
     reference: [f64; 3],
     constants: Vec<(Coefficient, f64)>,
-    /// The reference tables then each tabulated term's table, node by node.
+    /// Every coefficient at every node, dense: the tables' values over the constants.
     packed: Packed,
-    /// The constant terms' values, placed after the packed columns.
-    fixed: Vec<f64>,
-    /// The non-zero terms, sorted by load then variable.
-    terms: Vec<Term>,
 }
 
-/// One term of a load's sum: its coefficient (an interpolated or a constant column) times a
-/// variable.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Term {
-    load: usize,
-    /// Position in the variables $[1, \alpha, \beta, \hat p, \hat q, \hat r, \delta_0, \dots]$.
-    variable: usize,
-    column: usize,
-}
-
-/// The number of variables a term can multiply: one, five flow variables, the surface channels.
+/// The number of variables a coefficient can multiply: one, five flow variables, the surface
+/// channels.
 const VARIABLES: usize = 6 + CHANNELS.len();
 
-/// The most columns one evaluation uses: three references and one per load and variable.
-const MAX_COLUMNS: usize = 3 + 6 * VARIABLES;
+/// Every coefficient of one evaluation: $S$, $\bar c$, $b$, then for each variable (in the order
+/// of [`slot`]) its coefficient in each of the six loads, so that the loads are summed side by side.
+type Dense = [f64; DENSE];
+const DENSE: usize = 3 + 6 * VARIABLES;
 
 /// The position of a variable in the variables vector, the controls by channel index.
 fn slot(per: Variable) -> usize {
@@ -238,23 +227,33 @@ fn slot(per: Variable) -> usize {
     }
 }
 
+/// The dense position of a load's coefficient per a variable slot.
+#[inline]
+fn dense(load: Load, variable: usize) -> usize {
+    3 + 6 * variable + load.index()
+}
+
 const REFERENCES: [Coefficient; 3] =
     [Coefficient::ReferenceArea, Coefficient::ReferenceChord, Coefficient::ReferenceSpan];
-
-/// What [`TableAero`] evaluates: the packed tables, the constants after them, and the terms.
-type Layout = (Packed, Vec<f64>, Vec<Term>);
 
 impl TableAero {
     /// Table aerodynamics from `tables`, with the constant `reference` (area, chord, span) and the
     /// `constants` (their controls by [`CHANNELS`] index) used where no table gives them.
     pub fn new(tables: CoefficientTables, reference: [f64; 3], constants: &[(Coefficient, f64)]) -> Result<Self> {
-        let (packed, fixed, terms) = Self::layout(&tables, reference, constants)?;
-        Ok(Self { tables, bounds: Bounds::Error, reference, constants: constants.to_vec(), packed, fixed, terms })
+        let packed = Self::layout(&tables, reference, constants)?;
+        Ok(Self { tables, bounds: Bounds::Error, reference, constants: constants.to_vec(), packed })
     }
 
-    fn layout(tables: &CoefficientTables, reference: [f64; 3], constants: &[(Coefficient, f64)]) -> Result<Layout> {
-        let mut columns: Vec<Coefficient> = REFERENCES.to_vec();
-        let mut terms = Vec::new();
+    fn layout(tables: &CoefficientTables, reference: [f64; 3], constants: &[(Coefficient, f64)]) -> Result<Packed> {
+        let mut columns: Vec<Coefficient> = Vec::new();
+        let mut slots = Vec::new();
+        let mut given = [false; DENSE];
+        for (k, key) in REFERENCES.iter().enumerate() {
+            if tables.has(key) {
+                columns.push(*key);
+                slots.push(k);
+            }
+        }
         for key in tables.keys() {
             let Coefficient::Load { load, per } = *key else { continue };
             let per = match per {
@@ -268,41 +267,47 @@ impl TableAero {
                 }
                 other => other,
             };
-            terms.push(Term { load: load.index(), variable: slot(per), column: columns.len() });
+            let at = dense(load, slot(per));
+            if given[at] {
+                return Err(DynamicsError::MissingTable {
+                    name: format!("one table per channel ({})", tables.name(key)),
+                });
+            }
+            given[at] = true;
             columns.push(*key);
+            slots.push(at);
         }
-        let mut fixed = Vec::new();
+        let mut base = [0.0; DENSE];
+        base[..3].copy_from_slice(&reference);
         for (key, value) in constants {
             let Coefficient::Load { load, per } = *key else { continue };
             if slot(per) >= VARIABLES {
                 return Err(DynamicsError::MissingTable { name: format!("surface channel of {key}") });
             }
-            if *value != 0.0 && !tables.has(&table_key(tables, key)) {
-                crate::error::finite("table-model constant", *value)?;
-                terms.push(Term { load: load.index(), variable: slot(per), column: columns.len() + fixed.len() });
-                fixed.push(*value);
+            let at = dense(load, slot(per));
+            if !given[at] {
+                base[at] = crate::error::finite("table-model constant", *value)?;
+                given[at] = *value != 0.0;
             }
         }
-        terms.sort_by_key(|t| (t.load, t.variable));
-        if terms.windows(2).any(|w| (w[0].load, w[0].variable) == (w[1].load, w[1].variable)) {
-            return Err(DynamicsError::MissingTable {
-                name: "one value per coefficient (one is given twice, or two tables are of one channel)".into(),
-            });
-        }
         for load in [Load::Lift, Load::Pitch] {
-            if !terms.iter().any(|t| t.load == load.index() && t.variable == slot(Variable::Alpha)) {
+            if !given[dense(load, slot(Variable::Alpha))] {
                 return Err(DynamicsError::MissingTable { name: Coefficient::of(load, Variable::Alpha).to_string() });
             }
         }
-        let mut defaults = vec![0.0; columns.len()];
-        defaults[..3].copy_from_slice(&reference);
-        Ok((tables.pack(&columns, &defaults), fixed, terms))
+        let mut nodes: Vec<f64> = (0..tables.node_count()).flat_map(|_| base).collect();
+        for (key, &at) in columns.iter().zip(&slots) {
+            for (n, v) in tables.values(key).into_iter().flatten().enumerate() {
+                nodes[n * DENSE + at] = *v;
+            }
+        }
+        Packed::new(DENSE, nodes)
     }
 
     /// The same with other tables.
     pub fn with_tables(self, tables: CoefficientTables) -> Result<Self> {
-        let (packed, fixed, terms) = Self::layout(&tables, self.reference, &self.constants)?;
-        Ok(Self { tables, packed, fixed, terms, ..self })
+        let packed = Self::layout(&tables, self.reference, &self.constants)?;
+        Ok(Self { tables, packed, ..self })
     }
 
     /// The same with another out-of-grid rule.
@@ -321,79 +326,71 @@ impl TableAero {
         self.bounds
     }
 
-    /// The packed columns at a morph state.
+    /// Every coefficient at a morph state.
     #[inline]
-    fn interpolate(&self, morph: &MorphState) -> Result<[f64; MAX_COLUMNS]> {
-        let mut out = [0.0; MAX_COLUMNS];
-        self.packed.at_into(&self.tables.cell(morph, self.bounds)?, &mut out);
-        let width = self.packed.width();
-        out[width..width + self.fixed.len()].copy_from_slice(&self.fixed);
-        Ok(out)
+    fn interpolate(&self, morph: &MorphState) -> Result<Dense> {
+        Ok(self.packed.at(&self.tables.cell(morph, self.bounds)?))
     }
 
     /// Reference area, chord and span at a morph state.
     pub fn reference_at(&self, morph: &MorphState) -> Result<[f64; 3]> {
-        let t = self.interpolate(morph)?;
-        Ok([t[0], t[1], t[2]])
+        let d = self.interpolate(morph)?;
+        Ok([d[0], d[1], d[2]])
     }
 
     /// A coefficient at a morph state (its control by [`CHANNELS`] index): its table, its constant,
     /// or zero.
     pub fn coefficient(&self, key: &Coefficient, morph: &MorphState) -> Result<f64> {
-        let t = self.interpolate(morph)?;
+        let d = self.interpolate(morph)?;
         Ok(match *key {
-            Coefficient::ReferenceArea => t[0],
-            Coefficient::ReferenceChord => t[1],
-            Coefficient::ReferenceSpan => t[2],
-            Coefficient::Load { load, per } => self
-                .terms
-                .iter()
-                .find(|term| term.load == load.index() && term.variable == slot(per))
-                .map_or(0.0, |term| t[term.column]),
+            Coefficient::ReferenceArea => d[0],
+            Coefficient::ReferenceChord => d[1],
+            Coefficient::ReferenceSpan => d[2],
+            Coefficient::Load { load, per } => {
+                if slot(per) < VARIABLES {
+                    d[dense(load, slot(per))]
+                } else {
+                    0.0
+                }
+            }
         })
     }
 
     /// The six coefficients $[C_L, C_D, C_Y, C_l, C_m, C_n]$ at an input.
     pub fn coefficients(&self, i: &AeroInput) -> Result<[f64; 6]> {
-        Ok(self.coefficients_of(i, &self.interpolate(&i.morph)?))
-    }
-
-    /// [`Self::coefficients`] from the interpolated columns `t`.
-    #[inline]
-    fn coefficients_of(&self, i: &AeroInput, t: &[f64; MAX_COLUMNS]) -> [f64; 6] {
-        let (chord, span) = (t[1], t[2]);
-        let q_hat = i.rates.y * chord / (2.0 * i.airspeed);
-        let (p_hat, r_hat) = (i.rates.x * span / (2.0 * i.airspeed), i.rates.z * span / (2.0 * i.airspeed));
-        let c = &i.controls;
-        let variables: [f64; VARIABLES] =
-            [1.0, i.alpha, i.beta, p_hat, q_hat, r_hat, c.surface(0), c.surface(1), c.surface(2)];
-        let mut out = [0.0; 6];
-        for term in &self.terms {
-            out[term.load] += t[term.column] * variables[term.variable];
-        }
-        out
+        Ok(coefficients_of(i, &self.interpolate(&i.morph)?))
     }
 }
 
-/// The key of a constant's table: its control index turned from a channel into the tables' own.
-fn table_key(tables: &CoefficientTables, key: &Coefficient) -> Coefficient {
-    match *key {
-        Coefficient::Load { load, per: Variable::Control(k) } => {
-            match tables.controls().iter().position(|c| Some(c.as_str()) == CHANNELS.get(k).copied()) {
-                Some(j) => Coefficient::of(load, Variable::Control(j)),
-                // No table of that control: a key no table has.
-                None => Coefficient::of(load, Variable::Control(usize::MAX)),
-            }
+/// The six coefficients from every coefficient `d`: each load's sum over the variables in order.
+#[inline]
+fn coefficients_of(i: &AeroInput, d: &Dense) -> [f64; 6] {
+    let (chord, span) = (d[1], d[2]);
+    let q_hat = i.rates.y * chord / (2.0 * i.airspeed);
+    let (p_hat, r_hat) = (i.rates.x * span / (2.0 * i.airspeed), i.rates.z * span / (2.0 * i.airspeed));
+    let c = &i.controls;
+    let variables: [f64; VARIABLES] =
+        [1.0, i.alpha, i.beta, p_hat, q_hat, r_hat, c.surface(0), c.surface(1), c.surface(2)];
+    let loads: &[[f64; 6]; VARIABLES] = d[3..].as_chunks::<6>().0.try_into().expect("DENSE = 3 + 6 VARIABLES");
+    let mut out = [0.0; 6];
+    for (row, x) in loads.iter().zip(variables) {
+        for (o, c) in out.iter_mut().zip(row) {
+            *o += c * x;
         }
-        other => other,
     }
+    out
 }
 
 impl AeroModel for TableAero {
     #[inline]
     fn loads(&self, input: &AeroInput) -> Result<AeroLoads> {
-        let t = self.interpolate(&input.morph)?;
-        Ok(loads_from_coefficients(input, [t[0], t[1], t[2]], self.coefficients_of(input, &t)))
+        let loads = |d: &Dense| loads_from_coefficients(input, [d[0], d[1], d[2]], coefficients_of(input, d));
+        let cell = self.tables.cell(&input.morph, self.bounds)?;
+        // On a node (between morphs, mostly) the node's own values, not a copy.
+        Ok(match cell.node() {
+            Some(n) => loads(self.packed.node(n)),
+            None => loads(&self.packed.at(&cell)),
+        })
     }
 }
 

@@ -251,8 +251,7 @@ pub struct Body {
 ///
 /// It also keeps the last state at rest (no schedule moving) with its schedules' values: between
 /// morphs the mass state does not change, whatever the time.
-#[derive(Default)]
-struct Memo(std::sync::Mutex<MemoEntries>);
+type Memo = crate::memo::Memo<MemoEntries>;
 
 #[derive(Default)]
 struct MemoEntries {
@@ -261,24 +260,6 @@ struct MemoEntries {
     older: usize,
     rest: Option<(Vec<f64>, MassState)>,
     values: Vec<f64>,
-}
-
-impl Clone for Memo {
-    fn clone(&self) -> Self {
-        Self::default()
-    }
-}
-
-impl PartialEq for Memo {
-    fn eq(&self, _: &Self) -> bool {
-        true
-    }
-}
-
-impl std::fmt::Debug for Memo {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str("Memo")
-    }
 }
 
 /// A part's kinematics relative to the body at an instant.
@@ -367,7 +348,11 @@ impl Body {
     #[inline]
     pub fn mass_state(&self, t: f64) -> MassState {
         // A busy memo (another thread) is passed by, not waited for.
-        let Ok(mut memo) = self.memo.0.try_lock() else { return self.compute_mass_state(t) };
+        self.memo.try_with(|memo| self.remembered_mass_state(memo, t)).unwrap_or_else(|| self.compute_mass_state(t))
+    }
+
+    /// [`Self::mass_state`] through the memo.
+    fn remembered_mass_state(&self, memo: &mut MemoEntries, t: f64) -> MassState {
         if let Some((_, m)) = memo.recent.iter().flatten().find(|(time, _)| time.to_bits() == t.to_bits()) {
             return *m;
         }

@@ -46,6 +46,7 @@ pub mod history;
 pub mod integrate;
 pub mod longitudinal;
 pub mod mav;
+mod memo;
 pub mod morph;
 pub mod roll;
 pub mod schedule;

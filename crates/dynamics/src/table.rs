@@ -34,7 +34,11 @@ pub struct Axis {
 impl Axis {
     /// An axis of two or more strictly increasing finite values.
     pub fn new(name: &str, values: Vec<f64>) -> Result<Self> {
-        if values.len() < 2 || values.windows(2).any(|w| !(w[1] > w[0])) || values.iter().any(|v| !v.is_finite()) {
+        if values.len() < 2
+            || values.len() > u32::MAX as usize
+            || values.windows(2).any(|w| !(w[1] > w[0]))
+            || values.iter().any(|v| !v.is_finite())
+        {
             return Err(DynamicsError::TableGrid { axis: name.to_string() });
         }
         let step = uniform_step(&values);
@@ -51,18 +55,24 @@ impl Axis {
         &self.values
     }
 
+    /// The error for a value outside the axis.
+    #[cold]
+    fn outside(&self, x: f64) -> DynamicsError {
+        let (min, max) = (self.values[0], self.values[self.values.len() - 1]);
+        DynamicsError::OutsideTable { name: self.name.clone(), value: x, min, max }
+    }
+
     /// The cell holding `x` and the fraction across it.
     #[inline]
     fn locate(&self, x: f64, bounds: Bounds) -> Result<(usize, f64)> {
         let grid = &self.values;
         let (lo, hi) = (grid[0], grid[grid.len() - 1]);
         let tolerance = 1e-12 * (hi - lo);
-        let outside = || DynamicsError::OutsideTable { name: self.name.clone(), value: x, min: lo, max: hi };
         let x = if x.is_nan() {
-            return Err(outside());
+            return Err(self.outside(x));
         } else if x < lo - tolerance || x > hi + tolerance {
             match bounds {
-                Bounds::Error => return Err(outside()),
+                Bounds::Error => return Err(self.outside(x)),
                 Bounds::Clamp => x.clamp(lo, hi),
             }
         } else {
@@ -73,7 +83,8 @@ impl Axis {
         Ok(match self.step {
             Some(step) => {
                 let u = (x - lo) / step;
-                let i = (u as usize).min(last);
+                // u lies in [0, len - 1]: the 32-bit conversion is exact and cheaper.
+                let i = (u as u32 as usize).min(last);
                 (i, u - i as f64)
             }
             None => {
@@ -151,7 +162,11 @@ impl Grid {
         }
         let mut cell = Cell { base: 0, active: 0, strides: [0; MAX_PARAMETERS], fractions: [0.0; MAX_PARAMETERS] };
         for ((axis, &stride), &x) in self.axes.iter().zip(&self.strides).zip(morph.values()) {
-            let (i, t) = axis.locate(x, bounds)?;
+            let (mut i, mut t) = axis.locate(x, bounds)?;
+            if t >= 1.0 {
+                // On the cell's far node (the grid's last): that node, with weight one.
+                (i, t) = (i + 1, 0.0);
+            }
             cell.base += i * stride;
             // An axis the point sits on a node of adds nothing but a factor of one.
             if t != 0.0 {
@@ -185,6 +200,12 @@ pub struct Cell {
 }
 
 impl Cell {
+    /// The node the point is on, when it is on one (every axis on a node).
+    #[inline]
+    pub fn node(&self) -> Option<usize> {
+        (self.active == 0).then_some(self.base)
+    }
+
     /// The nodes the point's value is made of, with their multilinear weights, the first axis's bit
     /// the most significant (the order of a nested loop over the axes).
     #[inline]
@@ -214,6 +235,19 @@ pub struct Packed {
 }
 
 impl Packed {
+    /// Values stored node by node, `width` per node (the last node may not be partial).
+    pub fn new(width: usize, nodes: Vec<f64>) -> Result<Self> {
+        if width == 0 || !nodes.len().is_multiple_of(width) {
+            return Err(DynamicsError::TableValues {
+                name: "packed nodes".into(),
+                expected: nodes.len().div_ceil(width.max(1)) * width,
+                found: nodes.len(),
+                non_finite: 0,
+            });
+        }
+        Ok(Self { width, nodes })
+    }
+
     /// The number of values per node.
     #[inline]
     pub fn width(&self) -> usize {
@@ -239,11 +273,25 @@ impl Packed {
         }
     }
 
-    /// The packed values interpolated in `cell`, for packs of exactly `N` values.
+    /// The values of node `n` (of the grid they were packed on), for packs of exactly `N` values.
+    #[inline]
+    pub fn node<const N: usize>(&self, n: usize) -> &[f64; N] {
+        self.nodes[n * self.width..].first_chunk::<N>().expect("N is the width and the node is of the grid")
+    }
+
+    /// The packed values interpolated in `cell`, for packs of exactly `N` values (`N` the width).
     #[inline]
     pub fn at<const N: usize>(&self, cell: &Cell) -> [f64; N] {
-        let mut out = [0.0; N];
-        self.at_into(cell, &mut out);
+        let node = |n: usize| self.node::<N>(n);
+        let mut corners = cell.corners();
+        // A cell always has one corner; it sets the sum (as adding to zero would), the others add.
+        let (first, w) = corners.next().unwrap_or((0, 1.0));
+        let mut out = node(first).map(|v| w * v);
+        for (n, w) in corners {
+            for (o, v) in out.iter_mut().zip(node(n)) {
+                *o += w * v;
+            }
+        }
         out
     }
 }
