@@ -149,15 +149,8 @@ fn modes(geometry: &AvlGeometry, file: &std::path::Path, velocity: f64, args: &A
     let flight = level_flight_modes(geometry, &mass, velocity, &options).map_err(|e| e.to_string())?;
     let mut entries = Vec::new();
     for m in &flight.modes {
-        let name = match m.kind {
-            ModeKind::ShortPeriod | ModeKind::ShortPeriodReal => "short_period",
-            ModeKind::Phugoid => "phugoid",
-            ModeKind::DutchRoll => "dutch_roll",
-            ModeKind::Roll => "roll",
-            ModeKind::Spiral => "spiral",
-            ModeKind::Oscillatory => "oscillatory",
-            _ => "real",
-        };
+        // The contract names a root at the origin `real` too.
+        let name = if m.kind == ModeKind::Neutral { "real" } else { m.kind.name() };
         let e = m.eigenvalue;
         let members = if e.im != 0.0 { vec![e, e.conj()] } else { vec![e] };
         for z in members {

@@ -31,6 +31,23 @@ pub enum ModeKind {
     Neutral,
 }
 
+impl ModeKind {
+    /// The mode's name in outputs: `short_period` (for either kind), `phugoid`, `dutch_roll`,
+    /// `roll`, `spiral`, `oscillatory`, `real` or `neutral`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModeKind::ShortPeriod | ModeKind::ShortPeriodReal => "short_period",
+            ModeKind::Phugoid => "phugoid",
+            ModeKind::DutchRoll => "dutch_roll",
+            ModeKind::Roll => "roll",
+            ModeKind::Spiral => "spiral",
+            ModeKind::Oscillatory => "oscillatory",
+            ModeKind::Real => "real",
+            ModeKind::Neutral => "neutral",
+        }
+    }
+}
+
 /// One eigenvalue and its characteristics.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Mode {

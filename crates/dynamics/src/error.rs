@@ -56,6 +56,9 @@ pub enum DynamicsError {
         /// The axis.
         axis: String,
     },
+    /// An aircraft definition that cannot be built.
+    #[error(transparent)]
+    Geometry(#[from] morph_geometry::GeometryError),
     /// A morph state with another number of parameters than the model or table expects.
     #[error("a morph state of {found} parameters where {expected} are expected")]
     MorphDimension {

@@ -141,6 +141,20 @@ impl Grid {
         Some(indices.iter().zip(&self.strides).map(|(i, s)| i * s).sum())
     }
 
+    /// The node at these axis values (each within a millionth of a grid step of a grid value).
+    pub fn nearest_node(&self, values: &[f64]) -> Option<usize> {
+        if values.len() != self.axes.len() {
+            return None;
+        }
+        let mut node = 0;
+        for ((axis, stride), x) in self.axes.iter().zip(&self.strides).zip(values) {
+            let step = axis.values.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min);
+            let i = axis.values.iter().position(|v| (v - x).abs() <= 1e-6 * step)?;
+            node += i * stride;
+        }
+        Some(node)
+    }
+
     /// The morph state of every node, in node order.
     pub fn node_states(&self) -> Vec<MorphState> {
         (0..self.node_count())
@@ -432,11 +446,7 @@ impl CoefficientTables {
     /// and the controls are listed in the order they first appear.
     pub fn from_thesis_csv(text: &str) -> Result<Self> {
         let csv = |line: usize, problem: &'static str| DynamicsError::TableCsv { line, problem };
-        let mut lines = text
-            .lines()
-            .enumerate()
-            .map(|(i, l)| (i + 1, l))
-            .filter(|(_, l)| !l.trim_start().starts_with('#') && !l.trim().is_empty());
+        let mut lines = data_lines(text);
         let (header_line, header) = lines.next().ok_or(csv(0, "no header"))?;
         let span: Vec<f64> = header
             .split(',')
@@ -505,10 +515,78 @@ impl CoefficientTables {
         Ok(s)
     }
 
+    /// The tables in long form, any number of axes: after `#`-prefixed `header` lines, a header
+    /// `coefficient,<axis names>,value` and one row per coefficient and node, the axis values as
+    /// stored (radians, fractions), the controls named in the coefficients.
+    pub fn to_csv(&self, header: &str) -> String {
+        let mut s: String = header.lines().map(|l| format!("# {l}\n")).collect();
+        s.push_str("coefficient");
+        for a in self.axes() {
+            s.push_str(&format!(",{}", a.name));
+        }
+        s.push_str(",value\n");
+        let states = self.node_states();
+        for (key, values) in self.keys.iter().zip(&self.data) {
+            let name = self.name(key);
+            for (state, v) in states.iter().zip(values) {
+                s.push_str(&name);
+                for x in state.values() {
+                    s.push_str(&format!(",{x:.12e}"));
+                }
+                s.push_str(&format!(",{v:.12e}\n"));
+            }
+        }
+        s
+    }
+
+    /// Reads [`Self::to_csv`]'s form on the grid `grid` (whose axes the header must name in
+    /// order) with the control list `controls`: every coefficient it names, at every node.
+    pub fn from_csv(text: &str, grid: Grid, controls: Vec<String>) -> Result<Self> {
+        let csv = |line: usize, problem: &'static str| DynamicsError::TableCsv { line, problem };
+        let mut lines = data_lines(text);
+        let (header_line, header) = lines.next().ok_or(csv(0, "no header"))?;
+        let names: Vec<&str> = header.split(',').map(str::trim).collect();
+        let n = grid.axes.len();
+        if names.len() != n + 2 || names[1..=n].iter().zip(&grid.axes).any(|(h, a)| *h != a.name) {
+            return Err(csv(header_line, "the header must read coefficient,<the grid's axes>,value"));
+        }
+        let mut tables = Self::new(grid).with_controls(controls)?;
+        let mut columns: BTreeMap<Coefficient, (Vec<f64>, usize)> = BTreeMap::new();
+        for (number, line) in lines {
+            let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+            if cells.len() != n + 2 {
+                return Err(csv(number, "the row's cell count differs from the header's"));
+            }
+            let key = tables.key(cells[0]).ok_or(csv(number, "the first cell names no coefficient"))?;
+            let numbers = cells[1..].iter().map(|c| c.parse::<f64>()).collect::<std::result::Result<Vec<f64>, _>>();
+            let numbers = numbers.map_err(|_| csv(number, "a cell is not a number"))?;
+            let node =
+                tables.grid.nearest_node(&numbers[..n]).ok_or(csv(number, "the point is no node of the grid"))?;
+            let (values, count) = columns.entry(key).or_insert_with(|| (vec![f64::NAN; tables.node_count()], 0));
+            if !values[node].is_nan() {
+                return Err(csv(number, "a node given twice"));
+            }
+            values[node] = numbers[n];
+            *count += 1;
+        }
+        for (key, (values, _)) in columns {
+            tables.insert(key, values)?;
+        }
+        Ok(tables)
+    }
+
     /// The thesis's SURFACES tables.
     pub fn thesis() -> Self {
         Self::from_thesis_csv(THESIS_SURFACES_CSV).expect("the shipped tables parse")
     }
+}
+
+/// The lines of a CSV text that hold data (not `#` comments, not blank), numbered from 1.
+fn data_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
+    text.lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l))
+        .filter(|(_, l)| !l.trim_start().starts_with('#') && !l.trim().is_empty())
 }
 
 /// The control index of a control derivative's key.

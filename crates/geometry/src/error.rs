@@ -34,6 +34,14 @@ pub enum GeometryError {
         /// The section's name.
         name: String,
     },
+    /// An aircraft definition with a field that is missing, malformed or out of range.
+    #[error("aircraft definition, {field}: {reason}")]
+    Definition {
+        /// The field (a path such as `surfaces[0].shape.span`, or a file position).
+        field: String,
+        /// What is wrong.
+        reason: String,
+    },
     /// A parameter was outside its valid range (or not finite).
     #[error("{name} = {value} is outside its valid range ({valid})")]
     OutOfRange {

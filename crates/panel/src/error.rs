@@ -10,6 +10,12 @@ pub enum PanelError {
     /// The geometry could not be built or panelled.
     #[error(transparent)]
     Geometry(#[from] GeometryError),
+    /// A database shard or grid that does not fit the definition or the other shards.
+    #[error("database: {0}")]
+    Database(String),
+    /// A table or flight-model step failed.
+    #[error(transparent)]
+    Dynamics(#[from] morph_dynamics_core::DynamicsError),
     /// A flow-condition value was invalid.
     #[error("flow condition: {name} = {value} ({valid})")]
     Flow {

@@ -1,0 +1,151 @@
+//! Flight from an aircraft definition ([`morph_geometry::definition`]): its body of moving parts
+//! tied to the same morph schedules as its aerodynamics, its propulsion, and the six-degree-of-
+//! freedom aircraft, with the geometry's axes (x aft, z up) turned into the body's (x forward,
+//! z down) in this one place.
+
+use crate::aero::AeroModel;
+use crate::aircraft::{Aircraft, InertiaModel, Propulsion};
+use crate::body::{Body, Motion, Part};
+use crate::error::{DynamicsError, Result};
+use crate::morph::{MorphState, Morphing};
+use crate::schedule::Schedule;
+use crate::units::STANDARD_GRAVITY;
+use morph_geometry::definition::AircraftDefinition;
+use nalgebra::{Matrix3, Vector3};
+
+/// A geometry-axes vector (x aft, y right, z up) in body axes (x forward, y right, z down).
+#[inline]
+pub fn to_body(v: Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(-v.x, v.y, -v.z)
+}
+
+/// The morph state of parameter values given by name, the others at their defaults; an error for
+/// a name the definition does not have.
+pub fn morph_state(definition: &AircraftDefinition, values: &[(&str, f64)]) -> Result<MorphState> {
+    let mut p = definition.defaults();
+    for (name, v) in values {
+        p[index(definition, name)?] = *v;
+    }
+    MorphState::new(&p)
+}
+
+/// Schedules given by parameter name, the other parameters held at their defaults.
+pub fn morphing(definition: &AircraftDefinition, schedules: &[(&str, Schedule)]) -> Result<Morphing> {
+    let mut all = definition.defaults().into_iter().map(Schedule::constant).collect::<Result<Vec<_>>>()?;
+    for (name, s) in schedules {
+        all[index(definition, name)?] = *s;
+    }
+    Morphing::new(&all)
+}
+
+fn index(definition: &AircraftDefinition, name: &str) -> Result<usize> {
+    definition
+        .parameters
+        .iter()
+        .position(|p| p.name == name)
+        .ok_or_else(|| DynamicsError::Aerodynamics(format!("the aircraft has no morph parameter {name:?}")))
+}
+
+/// The body of the definition's masses, each sliding with its parameter's schedule in `morphing`,
+/// with its origin at the centre of gravity of the default shape (body axes).
+pub fn body(definition: &AircraftDefinition, morphing: &Morphing) -> Result<Body> {
+    if morphing.len() != definition.parameters.len() {
+        return Err(DynamicsError::MorphDimension { expected: definition.parameters.len(), found: morphing.len() });
+    }
+    let names = definition.parameter_names();
+    let zero = vec![0.0; names.len()];
+    let origin = definition.centre_of_gravity(&definition.defaults())?;
+    let parts = definition
+        .mass
+        .iter()
+        .map(|m| {
+            let base = to_body(m.position_at(&names, &zero) - origin);
+            let motion = match m.travel(&names) {
+                None => Motion::Fixed(base),
+                Some((k, per)) => Motion::Slide {
+                    base,
+                    direction: to_body(per),
+                    schedule: morphing
+                        .schedule(k)
+                        .ok_or(DynamicsError::MorphDimension { expected: names.len(), found: morphing.len() })?,
+                },
+            };
+            // Principal moments about axes the turn to body axes keeps (a half-turn about y).
+            let inertia = Matrix3::from_diagonal(&Vector3::from(m.inertia));
+            Ok(Part { name: m.name.clone(), mass: m.mass, inertia, motion })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Body::new(parts)
+}
+
+/// The centre of gravity at a morph state relative to that of the default shape, body axes.
+pub fn cg_offset(definition: &AircraftDefinition, state: &MorphState) -> Result<Vector3<f64>> {
+    let cg = definition.centre_of_gravity(state.values())?;
+    Ok(to_body(cg - definition.centre_of_gravity(&definition.defaults())?))
+}
+
+/// The definition's propulsion.
+pub fn propulsion(definition: &AircraftDefinition) -> Propulsion {
+    let p = definition.propulsion;
+    Propulsion { static_thrust: p.static_thrust, thrust_per_speed: p.thrust_per_speed }
+}
+
+/// The six-degree-of-freedom aircraft of the definition flying `morphing`, with `aero` (moments
+/// about the centre of gravity of the current shape, as the definition's databases give them).
+pub fn aircraft<A: AeroModel>(definition: &AircraftDefinition, morphing: Morphing, aero: A) -> Result<Aircraft<A>> {
+    Ok(Aircraft {
+        body: body(definition, &morphing)?,
+        aero,
+        propulsion: propulsion(definition),
+        morphing,
+        gravity: STANDARD_GRAVITY,
+        inertia_model: InertiaModel::MovingParts,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use morph_geometry::definition::{MassDefinition, MorphParameter, SurfaceDefinition, Value};
+    use morph_geometry::MorphParameters;
+
+    fn slider() -> AircraftDefinition {
+        AircraftDefinition {
+            name: "slider".into(),
+            parameters: vec![MorphParameter::new("sweep", 0.0, 0.5, 0.0)],
+            surfaces: vec![SurfaceDefinition::wing("wing", MorphParameters::rectangular(1.0, 0.2, 0.12))],
+            mass: vec![
+                MassDefinition {
+                    name: "frame".into(),
+                    mass: 1.0,
+                    position: [Value::Fixed(0.1), 0.0.into(), 0.0.into()],
+                    inertia: [0.01, 0.02, 0.03],
+                },
+                MassDefinition {
+                    name: "battery".into(),
+                    mass: 0.5,
+                    position: [Value::linear(0.0, &[("sweep", 0.4)]), 0.0.into(), 0.0.into()],
+                    inertia: [0.0; 3],
+                },
+            ],
+            ..AircraftDefinition::default()
+        }
+    }
+
+    /// The battery's travel comes from the same schedule as the morph: its centre moves aft (body −x)
+    /// by 0.4 m per unit of the parameter, and its velocity is the schedule's rate times that.
+    #[test]
+    fn moving_masses_follow_the_morph_schedule() {
+        let d = slider();
+        let m = morphing(&d, &[("sweep", Schedule::ramp(0.0, 0.5, 1.0, 2.0).unwrap())]).unwrap();
+        let b = body(&d, &m).unwrap();
+        let at_rest = b.mass_state(0.0).cg();
+        assert!(at_rest.norm() < 1e-12, "origin at the default shape's cg");
+        let later = b.mass_state(3.0).cg();
+        assert!((later.x - (-0.4 * 0.5 * 0.5 / 1.5)).abs() < 1e-12);
+        let motions = b.part_motions(1.5);
+        assert!((motions[1].velocity.x - (-0.4 * 0.5)).abs() < 1e-12);
+        assert!((cg_offset(&d, &MorphState::from([0.5])).unwrap() - later).norm() < 1e-12);
+        assert!(morphing(&d, &[("span", Schedule::constant(0.0).unwrap())]).is_err());
+    }
+}

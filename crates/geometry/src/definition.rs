@@ -1,0 +1,721 @@
+//! An aircraft definition: lifting surfaces, controls, mass layout and propulsion as functions of
+//! N named morph parameters, the one description the aerodynamic and the flight-dynamic sides
+//! both read; it loads from and saves to JSON files with the `serde` feature (the schema is in
+//! `docs/aircraft-file.md`).
+//!
+//! Every shape freedom of a surface (the slides' eight — thickness, camber, camber position,
+//! span, root chord, tip chord, sweep, dihedral — and twist) and every moving mass's travel is a
+//! [`Value`]: a constant, or a base plus a slope per morph parameter. Positions are in the
+//! geometry's axes (x aft, y right, z up, metres), angles in radians.
+//!
+//! ```
+//! use morph_geometry::definition::{AircraftDefinition, MorphParameter, SurfaceDefinition, Value};
+//! use morph_geometry::MorphParameters;
+//!
+//! let mut wing = SurfaceDefinition::wing("wing", MorphParameters::rectangular(1.2, 0.2, 0.12));
+//! wing.shape.sweep = Value::linear(0.0, &[("sweep", 1.0)]);
+//! let aircraft = AircraftDefinition {
+//!     parameters: vec![MorphParameter::new("sweep", 0.0, 0.5, 0.0)],
+//!     surfaces: vec![wing],
+//!     ..AircraftDefinition::default()
+//! };
+//! let swept = aircraft.geometry(&[0.5], nalgebra::Vector3::zeros())?;
+//! assert!(swept.surfaces[0].wing.sweep(0, 0.25).unwrap() > 0.4);
+//! # Ok::<(), morph_geometry::GeometryError>(())
+//! ```
+
+use crate::airfoil::Airfoil;
+use crate::error::{GeometryError, Result};
+use crate::morph::MorphParameters;
+use crate::spacing::Spacing;
+use crate::surface::{Aircraft, LiftingSurface, Reference};
+use crate::wing::{Layout, Section, SectionControl, Wing};
+use nalgebra::Vector3;
+use std::collections::BTreeMap;
+
+/// A quantity that is constant or linear in the morph parameters:
+/// $v = v_0 + \sum_k s_k p_k$. In a file, a number or `{"base": v0, "per": {"name": s}}`.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(untagged))]
+pub enum Value {
+    /// A constant.
+    Fixed(f64),
+    /// A base value and a slope per named parameter.
+    Linear {
+        /// The value with every parameter zero.
+        base: f64,
+        /// The change per unit of each named parameter.
+        per: BTreeMap<String, f64>,
+    },
+}
+
+impl Default for Value {
+    fn default() -> Self {
+        Value::Fixed(0.0)
+    }
+}
+
+impl From<f64> for Value {
+    fn from(v: f64) -> Self {
+        Value::Fixed(v)
+    }
+}
+
+impl Value {
+    /// `base` plus the slopes `per` (parameter name, change per unit).
+    pub fn linear(base: f64, per: &[(&str, f64)]) -> Self {
+        Value::Linear { base, per: per.iter().map(|(n, s)| (n.to_string(), *s)).collect() }
+    }
+
+    /// The value at the parameter values `p` (in the order of `names`); unknown names are the
+    /// validation's business ([`AircraftDefinition::validate`]) and count as zero here.
+    pub fn at(&self, names: &[String], p: &[f64]) -> f64 {
+        match self {
+            Value::Fixed(v) => *v,
+            Value::Linear { base, per } => {
+                base + per
+                    .iter()
+                    .filter_map(|(n, s)| names.iter().position(|m| m == n).and_then(|k| p.get(k)).map(|v| s * v))
+                    .sum::<f64>()
+            }
+        }
+    }
+
+    /// The parameters it depends on, with their slopes.
+    pub fn slopes(&self) -> impl Iterator<Item = (&str, f64)> {
+        let per = match self {
+            Value::Fixed(_) => None,
+            Value::Linear { per, .. } => Some(per),
+        };
+        per.into_iter().flatten().map(|(n, s)| (n.as_str(), *s))
+    }
+
+    fn check(&self, field: &str, names: &[String]) -> Result<()> {
+        let (base, per) = match self {
+            Value::Fixed(v) => (*v, None),
+            Value::Linear { base, per } => (*base, Some(per)),
+        };
+        if !base.is_finite() {
+            return Err(invalid(field, "is not a finite number"));
+        }
+        for (name, slope) in per.into_iter().flatten() {
+            if !names.contains(name) {
+                return Err(invalid(&format!("{field}.per.{name}"), "names no morph parameter"));
+            }
+            if !slope.is_finite() {
+                return Err(invalid(&format!("{field}.per.{name}"), "is not a finite number"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A named morph parameter: its range and its value when nothing moves it.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct MorphParameter {
+    /// Its name, by which values and schedules refer to it.
+    pub name: String,
+    /// Smallest value.
+    pub min: f64,
+    /// Largest value.
+    pub max: f64,
+    /// The value of the unmorphed aircraft.
+    pub default: f64,
+    /// Grid points from `min` to `max` for databases (at least 2).
+    #[cfg_attr(feature = "serde", serde(default = "default_grid"))]
+    pub grid: usize,
+}
+
+fn default_grid() -> usize {
+    3
+}
+
+impl MorphParameter {
+    /// A parameter over `[min, max]` with its default, on a three-point grid.
+    pub fn new(name: &str, min: f64, max: f64, default: f64) -> Self {
+        Self { name: name.to_string(), min, max, default, grid: default_grid() }
+    }
+
+    /// The grid's values, evenly spaced from `min` to `max`.
+    pub fn grid_values(&self) -> Vec<f64> {
+        let n = self.grid.max(2);
+        (0..n).map(|i| self.min + (self.max - self.min) * i as f64 / (n - 1) as f64).collect()
+    }
+}
+
+/// A control surface on a lifting surface: the strips between two fractions of the semispan,
+/// aft of a hinge line.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct ControlDefinition {
+    /// The control's name (its channel: `elevator`, `aileron`, `rudder` fly today).
+    pub name: String,
+    /// Inboard end, fraction of the semispan from the root.
+    pub from: f64,
+    /// Outboard end, fraction of the semispan.
+    pub to: f64,
+    /// Hinge line, fraction of the chord.
+    pub hinge: f64,
+    /// Deflection per unit of the control (1 unless the surface is geared).
+    #[cfg_attr(feature = "serde", serde(default = "one"))]
+    pub gain: f64,
+    /// Sign on the mirrored half: +1 moves both halves alike (elevator), −1 oppositely (aileron).
+    #[cfg_attr(feature = "serde", serde(default = "one"))]
+    pub duplicate_sign: f64,
+}
+
+#[cfg(feature = "serde")]
+fn one() -> f64 {
+    1.0
+}
+
+/// Lattice density of a surface.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct LatticeDensity {
+    /// Chordwise panels (cosine spaced).
+    pub chordwise: usize,
+    /// Spanwise strips per half (cosine spaced).
+    pub spanwise: usize,
+}
+
+impl Default for LatticeDensity {
+    fn default() -> Self {
+        Self { chordwise: 6, spanwise: 12 }
+    }
+}
+
+/// One lifting surface: a straight-tapered panel whose every shape freedom is a [`Value`].
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct SurfaceDefinition {
+    /// Its name.
+    pub name: String,
+    /// Leading edge of the root section, geometry axes, m (each coordinate a value).
+    pub origin: [Value; 3],
+    /// The shape: `span` tip to tip for a mirrored surface, root to tip for a fin.
+    pub shape: ShapeDefinition,
+    /// A fin: one half standing up from the root (span along +z), not mirrored.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub vertical: bool,
+    /// Its control surfaces.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub controls: Vec<ControlDefinition>,
+    /// Its lattice.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub lattice: LatticeDensity,
+}
+
+/// The shape freedoms of a surface, each a [`Value`] (the fields of [`MorphParameters`]).
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct ShapeDefinition {
+    /// Maximum thickness, fraction of the chord.
+    pub thickness: Value,
+    /// Maximum camber, fraction of the chord.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub camber: Value,
+    /// Location of maximum camber, fraction of the chord.
+    #[cfg_attr(feature = "serde", serde(default = "camber_position"))]
+    pub camber_position: Value,
+    /// Span, m.
+    pub span: Value,
+    /// Root chord, m.
+    pub root_chord: Value,
+    /// Tip chord, m.
+    pub tip_chord: Value,
+    /// Quarter-chord sweep, rad.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub sweep: Value,
+    /// Dihedral, rad (ignored for a fin).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub dihedral: Value,
+    /// Tip twist relative to the root, rad.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub twist: Value,
+}
+
+#[cfg(feature = "serde")]
+fn camber_position() -> Value {
+    Value::Fixed(0.4)
+}
+
+impl ShapeDefinition {
+    /// The fixed shape of `p`.
+    pub fn fixed(p: MorphParameters) -> Self {
+        Self {
+            thickness: p.thickness.into(),
+            camber: p.camber.into(),
+            camber_position: p.camber_position.into(),
+            span: p.span.into(),
+            root_chord: p.root_chord.into(),
+            tip_chord: p.tip_chord.into(),
+            sweep: p.sweep.into(),
+            dihedral: p.dihedral.into(),
+            twist: p.twist.into(),
+        }
+    }
+
+    /// The shape at the parameter values `p`.
+    pub fn at(&self, names: &[String], p: &[f64]) -> MorphParameters {
+        let v = |x: &Value| x.at(names, p);
+        MorphParameters {
+            thickness: v(&self.thickness),
+            camber: v(&self.camber),
+            camber_position: v(&self.camber_position),
+            span: v(&self.span),
+            root_chord: v(&self.root_chord),
+            tip_chord: v(&self.tip_chord),
+            sweep: v(&self.sweep),
+            dihedral: v(&self.dihedral),
+            twist: v(&self.twist),
+        }
+    }
+
+    fn values(&self) -> [(&'static str, &Value); 9] {
+        [
+            ("thickness", &self.thickness),
+            ("camber", &self.camber),
+            ("camber_position", &self.camber_position),
+            ("span", &self.span),
+            ("root_chord", &self.root_chord),
+            ("tip_chord", &self.tip_chord),
+            ("sweep", &self.sweep),
+            ("dihedral", &self.dihedral),
+            ("twist", &self.twist),
+        ]
+    }
+}
+
+impl SurfaceDefinition {
+    /// A mirrored wing of fixed shape `p` with its root leading edge at the origin.
+    pub fn wing(name: &str, p: MorphParameters) -> Self {
+        Self {
+            name: name.to_string(),
+            origin: Default::default(),
+            shape: ShapeDefinition::fixed(p),
+            vertical: false,
+            controls: Vec::new(),
+            lattice: LatticeDensity::default(),
+        }
+    }
+
+    /// The wing at the parameter values `p`, sections at the control surfaces' ends.
+    pub fn build(&self, names: &[String], p: &[f64]) -> Result<Wing> {
+        let shape = self.shape.at(names, p);
+        let origin = Vector3::from_iterator(self.origin.iter().map(|v| v.at(names, p)));
+        // A fin is one half: build the mirrored planform of twice its span and keep the right half.
+        let planform =
+            if self.vertical { MorphParameters { dihedral: 0.0, span: 2.0 * shape.span, ..shape } } else { shape };
+        let two = planform.wing(&self.name)?;
+        let [root, tip] = two.sections() else {
+            return Err(invalid(&self.name, "a straight-tapered surface has two sections"));
+        };
+        // The fin stands up: its spanwise axis turns from +y to +z.
+        let place = |le: Vector3<f64>| {
+            let le = if self.vertical { Vector3::new(le.x, 0.0, le.y) } else { le };
+            le + origin
+        };
+        let mut cuts: Vec<f64> = vec![0.0, 1.0];
+        for c in &self.controls {
+            cuts.extend([c.from, c.to]);
+        }
+        cuts.sort_by(f64::total_cmp);
+        cuts.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+        let airfoil = Airfoil::Naca4(planform.section()?);
+        let mut sections = Vec::with_capacity(cuts.len());
+        for &eta in &cuts {
+            let le = root.leading_edge + (tip.leading_edge - root.leading_edge) * eta;
+            let chord = root.chord + (tip.chord - root.chord) * eta;
+            let twist = root.twist + (tip.twist - root.twist) * eta;
+            let mut section = Section::new(place(le), chord, twist, airfoil.clone())?;
+            for c in self.controls.iter().filter(|c| c.from - 1e-12 <= eta && eta <= c.to + 1e-12) {
+                section = section.with_control(SectionControl {
+                    name: c.name.clone(),
+                    gain: c.gain,
+                    hinge: c.hinge,
+                    axis: None,
+                    duplicate_sign: c.duplicate_sign,
+                });
+            }
+            sections.push(section);
+        }
+        Wing::new(&self.name, sections, if self.vertical { Layout::Single } else { Layout::Mirrored })
+    }
+}
+
+/// A mass of the layout: a point or a body with its own inertia, fixed or sliding with a morph
+/// parameter.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct MassDefinition {
+    /// Its name.
+    pub name: String,
+    /// Mass, kg.
+    pub mass: f64,
+    /// Centre, geometry axes, m, each coordinate a [`Value`] (a part that slides with a parameter
+    /// has slopes; one parameter per part).
+    pub position: [Value; 3],
+    /// Own principal moments about its centre, geometry axes (Ixx, Iyy, Izz), kg·m².
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub inertia: [f64; 3],
+}
+
+impl MassDefinition {
+    /// Its centre at the parameter values `p`.
+    pub fn position_at(&self, names: &[String], p: &[f64]) -> Vector3<f64> {
+        Vector3::from_iterator(self.position.iter().map(|v| v.at(names, p)))
+    }
+
+    /// The parameter it moves with and its centre's travel per unit of it, if it moves.
+    pub fn travel(&self, names: &[String]) -> Option<(usize, Vector3<f64>)> {
+        let mut moving = None;
+        for (axis, v) in self.position.iter().enumerate() {
+            for (name, slope) in v.slopes() {
+                let k = names.iter().position(|n| n == name)?;
+                let (_, d) = moving.get_or_insert((k, Vector3::zeros()));
+                d[axis] += slope;
+            }
+        }
+        moving
+    }
+}
+
+/// Thrust along the body x axis through the centre of gravity, $T = \delta_T\max(T_0 + T_V V, 0)$.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct PropulsionDefinition {
+    /// Full-throttle static thrust, N.
+    pub static_thrust: f64,
+    /// Change of full-throttle thrust with airspeed, N/(m/s).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub thrust_per_speed: f64,
+}
+
+/// Where the reference area, chord and span come from.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(untagged))]
+pub enum ReferenceDefinition {
+    /// A surface's own area, mean aerodynamic chord and span at each shape.
+    Surface {
+        /// The surface's name.
+        surface: String,
+    },
+    /// Fixed values.
+    Fixed {
+        /// Area, m².
+        area: f64,
+        /// Chord, m.
+        chord: f64,
+        /// Span, m.
+        span: f64,
+    },
+}
+
+impl Default for ReferenceDefinition {
+    fn default() -> Self {
+        ReferenceDefinition::Surface { surface: "wing".into() }
+    }
+}
+
+/// The flight condition a study trims at.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct CruiseDefinition {
+    /// True airspeed, m/s.
+    pub speed: f64,
+    /// Altitude, m.
+    pub altitude: f64,
+}
+
+impl Default for CruiseDefinition {
+    fn default() -> Self {
+        Self { speed: 15.0, altitude: 100.0 }
+    }
+}
+
+/// An aircraft: its morph parameters and everything that depends on them.
+#[derive(Debug, Clone, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct AircraftDefinition {
+    /// A name for reports.
+    pub name: String,
+    /// The morph parameters, in the order of morph states and table axes.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub parameters: Vec<MorphParameter>,
+    /// Lifting surfaces.
+    pub surfaces: Vec<SurfaceDefinition>,
+    /// Reference quantities.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub reference: ReferenceDefinition,
+    /// The mass layout.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub mass: Vec<MassDefinition>,
+    /// Propulsion.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub propulsion: PropulsionDefinition,
+    /// Profile (zero-lift) drag coefficient added to the solver's induced drag.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub cd0: f64,
+    /// The cruise condition.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub cruise: CruiseDefinition,
+}
+
+fn invalid(field: &str, reason: &str) -> GeometryError {
+    GeometryError::Definition { field: field.to_string(), reason: reason.to_string() }
+}
+
+impl AircraftDefinition {
+    /// The parameters' names, in order.
+    pub fn parameter_names(&self) -> Vec<String> {
+        self.parameters.iter().map(|p| p.name.clone()).collect()
+    }
+
+    /// The parameters' default values.
+    pub fn defaults(&self) -> Vec<f64> {
+        self.parameters.iter().map(|p| p.default).collect()
+    }
+
+    /// Checks every field, naming the first that is wrong and why.
+    pub fn validate(&self) -> Result<()> {
+        let names = self.parameter_names();
+        for (i, p) in self.parameters.iter().enumerate() {
+            let field = format!("parameters[{i}]");
+            if p.name.is_empty() || names.iter().filter(|n| **n == p.name).count() > 1 {
+                return Err(invalid(&format!("{field}.name"), "must be a unique, non-empty name"));
+            }
+            if !(p.min.is_finite() && p.max.is_finite() && p.max > p.min) {
+                return Err(invalid(&field, "needs finite min < max"));
+            }
+            if !(p.default >= p.min && p.default <= p.max) {
+                return Err(invalid(&format!("{field}.default"), "lies outside [min, max]"));
+            }
+            if p.grid < 2 || p.grid > 1000 {
+                return Err(invalid(&format!("{field}.grid"), "needs 2 to 1000 points"));
+            }
+        }
+        if names.len() > 8 {
+            return Err(invalid("parameters", "holds more than 8 morph parameters"));
+        }
+        if self.surfaces.is_empty() {
+            return Err(invalid("surfaces", "needs at least one surface"));
+        }
+        for (i, s) in self.surfaces.iter().enumerate() {
+            let field = format!("surfaces[{i}]");
+            for (k, v) in s.origin.iter().enumerate() {
+                v.check(&format!("{field}.origin[{k}]"), &names)?;
+            }
+            for (name, v) in s.shape.values() {
+                v.check(&format!("{field}.shape.{name}"), &names)?;
+            }
+            for (k, c) in s.controls.iter().enumerate() {
+                let f = format!("{field}.controls[{k}]");
+                if !(0.0..=1.0).contains(&c.from) || !(0.0..=1.0).contains(&c.to) || !(c.to > c.from) {
+                    return Err(invalid(&f, "needs 0 <= from < to <= 1"));
+                }
+                if !(c.hinge > 0.0 && c.hinge < 1.0) {
+                    return Err(invalid(&format!("{f}.hinge"), "must lie strictly between 0 and 1"));
+                }
+                if !c.gain.is_finite() || !c.duplicate_sign.is_finite() || c.name.is_empty() {
+                    return Err(invalid(&f, "needs a name and finite gain and duplicate_sign"));
+                }
+            }
+            if s.lattice.chordwise == 0 || s.lattice.spanwise == 0 || s.lattice.chordwise * s.lattice.spanwise > 100_000
+            {
+                return Err(invalid(&format!("{field}.lattice"), "needs 1 to 100 000 panels per half"));
+            }
+            // Every shape in the morph space must build: try the corners of the parameters' box.
+            for corner in 0..1usize << names.len() {
+                let p: Vec<f64> = self
+                    .parameters
+                    .iter()
+                    .enumerate()
+                    .map(|(k, q)| if corner >> k & 1 == 1 { q.max } else { q.min })
+                    .collect();
+                s.build(&names, &p).map_err(|e| invalid(&field, &format!("at the parameters {p:?}: {e}")))?;
+            }
+        }
+        match &self.reference {
+            ReferenceDefinition::Surface { surface } => {
+                if !self.surfaces.iter().any(|s| s.name == *surface) {
+                    return Err(invalid("reference.surface", "names no surface"));
+                }
+            }
+            ReferenceDefinition::Fixed { area, chord, span } => {
+                if [area, chord, span].iter().any(|v| !(v.is_finite() && **v > 0.0)) {
+                    return Err(invalid("reference", "needs positive area, chord and span"));
+                }
+            }
+        }
+        for (i, m) in self.mass.iter().enumerate() {
+            let field = format!("mass[{i}]");
+            if !(m.mass.is_finite() && m.mass > 0.0) {
+                return Err(invalid(&format!("{field}.mass"), "must be positive"));
+            }
+            for (k, v) in m.position.iter().enumerate() {
+                v.check(&format!("{field}.position[{k}]"), &names)?;
+            }
+            let moving: std::collections::BTreeSet<&str> =
+                m.position.iter().flat_map(|v| v.slopes().map(|(n, _)| n)).collect();
+            if moving.len() > 1 {
+                return Err(invalid(&format!("{field}.position"), "moves with more than one parameter"));
+            }
+            let [a, b, c] = m.inertia;
+            if m.inertia.iter().any(|v| !(v.is_finite() && *v >= 0.0)) || a > b + c || b > a + c || c > a + b {
+                return Err(invalid(
+                    &format!("{field}.inertia"),
+                    "must be non-negative and obey the triangle inequality",
+                ));
+            }
+        }
+        if self.mass.is_empty() {
+            return Err(invalid("mass", "needs at least one mass"));
+        }
+        let p = self.propulsion;
+        if !(p.static_thrust.is_finite() && p.static_thrust >= 0.0 && p.thrust_per_speed.is_finite()) {
+            return Err(invalid("propulsion", "needs finite, non-negative static thrust"));
+        }
+        if !(self.cd0.is_finite() && self.cd0 >= 0.0) {
+            return Err(invalid("cd0", "must be finite and non-negative"));
+        }
+        if !(self.cruise.speed.is_finite() && self.cruise.speed > 0.0 && self.cruise.altitude.is_finite()) {
+            return Err(invalid("cruise", "needs a positive speed and a finite altitude"));
+        }
+        Ok(())
+    }
+
+    /// The parameter values checked against the parameters: one per parameter, inside its range.
+    pub fn check_values(&self, p: &[f64]) -> Result<()> {
+        if p.len() != self.parameters.len() {
+            return Err(invalid(
+                "morph state",
+                &format!("has {} values for {} parameters", p.len(), self.parameters.len()),
+            ));
+        }
+        for (q, v) in self.parameters.iter().zip(p) {
+            let tolerance = 1e-9 * (q.max - q.min);
+            if !(*v >= q.min - tolerance && *v <= q.max + tolerance) {
+                return Err(invalid(&q.name, &format!("value {v} lies outside [{}, {}]", q.min, q.max)));
+            }
+        }
+        Ok(())
+    }
+
+    /// The centre of gravity at the parameter values `p`, geometry axes, m.
+    pub fn centre_of_gravity(&self, p: &[f64]) -> Result<Vector3<f64>> {
+        let names = self.parameter_names();
+        let total: f64 = self.mass.iter().map(|m| m.mass).sum();
+        if !(total > 0.0) {
+            return Err(invalid("mass", "needs at least one positive mass"));
+        }
+        Ok(self.mass.iter().map(|m| m.position_at(&names, p) * m.mass).sum::<Vector3<f64>>() / total)
+    }
+
+    /// The lifting surfaces at the parameter values `p`, with the reference quantities of the
+    /// definition about `reference_point` (geometry axes).
+    pub fn geometry(&self, p: &[f64], reference_point: Vector3<f64>) -> Result<Aircraft> {
+        let names = self.parameter_names();
+        let surfaces = self
+            .surfaces
+            .iter()
+            .map(|s| {
+                let wing = s.build(&names, p)?;
+                Ok(LiftingSurface::new(wing, s.lattice.chordwise, s.lattice.spanwise, Spacing::Cosine))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let reference = match &self.reference {
+            ReferenceDefinition::Fixed { area, chord, span } => {
+                Reference { area: *area, chord: *chord, span: *span, point: reference_point }
+            }
+            ReferenceDefinition::Surface { surface } => {
+                let s = surfaces
+                    .iter()
+                    .find(|s| s.wing.name == *surface)
+                    .ok_or_else(|| invalid("reference.surface", "names no surface"))?;
+                let (chord, _) = s.wing.mean_aerodynamic_chord();
+                Reference { area: s.wing.area(), chord, span: s.wing.span(), point: reference_point }
+            }
+        };
+        Ok(Aircraft { name: self.name.clone(), surfaces, reference })
+    }
+
+    /// The control names of every surface, in order of first appearance.
+    pub fn controls(&self) -> Vec<String> {
+        let mut out: Vec<String> = Vec::new();
+        for c in self.surfaces.iter().flat_map(|s| &s.controls) {
+            if !out.contains(&c.name) {
+                out.push(c.name.clone());
+            }
+        }
+        out
+    }
+
+    /// Reads a definition from JSON and validates it; errors name the field and the reason.
+    #[cfg(feature = "serde")]
+    pub fn from_json(text: &str) -> Result<Self> {
+        let d: Self = serde_json::from_str(text).map_err(|e| GeometryError::Definition {
+            field: format!("line {}, column {}", e.line(), e.column()),
+            reason: e.to_string(),
+        })?;
+        d.validate()?;
+        Ok(d)
+    }
+
+    /// The definition as pretty-printed JSON ([`Self::from_json`] reads it back).
+    #[cfg(feature = "serde")]
+    pub fn to_json(&self) -> Result<String> {
+        serde_json::to_string_pretty(self)
+            .map_err(|e| GeometryError::Definition { field: "definition".into(), reason: e.to_string() })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn names(n: &[&str]) -> Vec<String> {
+        n.iter().map(|s| s.to_string()).collect()
+    }
+
+    #[test]
+    fn values_are_linear_in_the_named_parameters() {
+        let v = Value::linear(1.0, &[("a", 2.0), ("c", -1.0)]);
+        let n = names(&["a", "b", "c"]);
+        assert!((v.at(&n, &[0.5, 7.0, 3.0]) - (1.0 + 1.0 - 3.0)).abs() < 1e-15);
+        assert!(v.check("v", &n).is_ok());
+        assert!(
+            matches!(v.check("v", &names(&["a"])), Err(GeometryError::Definition { field, .. }) if field == "v.per.c")
+        );
+    }
+
+    #[test]
+    fn controls_cut_the_surface_at_their_ends() {
+        let mut wing = SurfaceDefinition::wing("wing", MorphParameters::rectangular(2.0, 0.3, 0.12));
+        wing.controls.push(ControlDefinition {
+            name: "aileron".into(),
+            from: 0.6,
+            to: 1.0,
+            hinge: 0.75,
+            gain: 1.0,
+            duplicate_sign: -1.0,
+        });
+        let w = wing.build(&[], &[]).unwrap();
+        assert_eq!(w.sections().len(), 3);
+        assert!((w.sections()[1].leading_edge.y - 0.6).abs() < 1e-12);
+        assert_eq!(w.sections()[1].controls.len(), 1);
+        assert!(w.sections()[0].controls.is_empty());
+    }
+
+    #[test]
+    fn a_fin_stands_up() {
+        let mut fin = SurfaceDefinition::wing("fin", MorphParameters::rectangular(0.3, 0.2, 0.09));
+        fin.vertical = true;
+        let w = fin.build(&[], &[]).unwrap();
+        assert!(!w.is_mirrored());
+        assert!((w.sections()[1].leading_edge.z - 0.3).abs() < 1e-12 && w.sections()[1].leading_edge.y.abs() < 1e-12);
+    }
+}

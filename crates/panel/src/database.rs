@@ -1,0 +1,260 @@
+//! Coefficient databases of an aircraft definition over a grid of its morph parameters, from
+//! either solver: the bridge from the shape to the tables the flight model reads.
+//!
+//! At every node the definition's geometry is solved about that shape's centre of gravity, and
+//! the coefficients of all six loads are tabulated — their values with every variable zero and
+//! their derivatives per α, β, $\hat p$, $\hat q$, $\hat r$ and per radian of each control — with
+//! the reference area, chord and span. $C_{D0}$ and $C_{D\alpha}$ are the tangent of the induced
+//! drag at the linearisation angle, plus the definition's profile drag. Nodes are independent, so
+//! a grid builds in parallel, or in shards on many machines ([`build_shard`], [`merge`]).
+
+use crate::error::{PanelError, Result};
+use crate::flow::FlowCondition;
+use crate::loads::{Coefficients, StabilityDerivatives};
+use crate::source_doublet::{PanelMethod, PanelOptions};
+use crate::vortex_lattice::{VlmOptions, VortexLattice};
+use morph_dynamics_core::coefficient::{Coefficient, Load, Variable};
+use morph_dynamics_core::table::{Axis, CoefficientTables, Grid};
+use morph_geometry::definition::AircraftDefinition;
+use morph_geometry::{Lattice, SurfaceMesh};
+use rayon::prelude::*;
+use std::ops::Range;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Which solver a database uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Method {
+    /// The vortex lattice ([`VortexLattice`]).
+    #[default]
+    VortexLattice,
+    /// The source–doublet panel method ([`PanelMethod`]) for the flow derivatives; it has no
+    /// deflected-surface model yet, so the control derivatives come from the vortex lattice of the
+    /// same geometry.
+    Panel,
+}
+
+/// How to build a database.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct DatabaseOptions {
+    /// The solver.
+    pub method: Method,
+    /// Angle of attack of the linearisation, rad.
+    pub alpha: f64,
+    /// Wake length of the panel method's meshes, in reference spans.
+    pub wake_spans: f64,
+    /// The panel method's mesh density relative to each surface's lattice: chordwise panels (per
+    /// side of the closed section) and spanwise strips are multiplied by these. A closed section
+    /// needs several times the panels a camber line does to resolve its leading edge.
+    pub panel_refinement: [usize; 2],
+}
+
+impl Default for DatabaseOptions {
+    fn default() -> Self {
+        Self { method: Method::VortexLattice, alpha: 2f64.to_radians(), wake_spans: 20.0, panel_refinement: [3, 2] }
+    }
+}
+
+impl DatabaseOptions {
+    /// These options with another solver.
+    pub fn with_method(self, method: Method) -> Self {
+        Self { method, ..self }
+    }
+}
+
+/// The grid of the definition's parameters, each on its own evenly spaced `grid` points.
+pub fn grid(definition: &AircraftDefinition) -> Result<Grid> {
+    let axes = definition
+        .parameters
+        .iter()
+        .map(|p| Axis::new(&p.name, p.grid_values()))
+        .collect::<std::result::Result<Vec<_>, _>>()?;
+    Ok(Grid::new(axes)?)
+}
+
+/// The variables of the table, in the order of [`coefficients`]' derivative blocks.
+const FLOW: [Variable; 5] =
+    [Variable::Alpha, Variable::Beta, Variable::RollRate, Variable::PitchRate, Variable::YawRate];
+
+/// The tabulated coefficients of a definition: the six loads' values and their flow derivatives,
+/// each control's derivatives (control `k` in the order of [`AircraftDefinition::controls`]), and
+/// the reference quantities.
+pub fn keys(definition: &AircraftDefinition) -> Vec<Coefficient> {
+    let per = std::iter::once(Variable::Constant)
+        .chain(FLOW)
+        .chain((0..definition.controls().len()).map(Variable::Control))
+        .collect::<Vec<_>>();
+    let mut keys: Vec<Coefficient> =
+        Load::ALL.into_iter().flat_map(|l| per.iter().map(move |v| Coefficient::of(l, *v))).collect();
+    keys.extend([Coefficient::ReferenceArea, Coefficient::ReferenceChord, Coefficient::ReferenceSpan]);
+    keys
+}
+
+fn of(c: &Coefficients, load: Load) -> f64 {
+    match load {
+        Load::Lift => c.lift,
+        Load::Drag => c.drag,
+        Load::Side => c.side,
+        Load::Roll => c.roll,
+        Load::Pitch => c.pitch,
+        Load::Yaw => c.yaw,
+    }
+}
+
+/// The coefficients of one shape (parameter values `p`), in the order of [`keys`].
+pub fn coefficients(definition: &AircraftDefinition, p: &[f64], options: &DatabaseOptions) -> Result<Vec<f64>> {
+    definition.check_values(p)?;
+    let cg = definition.centre_of_gravity(p)?;
+    let geometry = definition.geometry(p, cg)?;
+    let speed = definition.cruise.speed;
+    let lattice = VortexLattice::new(Lattice::new(&geometry.surfaces)?, geometry.reference, VlmOptions::default())?;
+    let (zero, at, d) = match options.method {
+        Method::VortexLattice => {
+            let zero = lattice.solve(&FlowCondition::new(speed, 0.0))?.total.coefficients;
+            let (at, d) = lattice.derivatives(&FlowCondition::new(speed, options.alpha))?;
+            (zero, at.total.coefficients, d)
+        }
+        Method::Panel => {
+            let [chordwise, spanwise] = options.panel_refinement.map(|k| k.max(1));
+            let refined: Vec<_> = definition
+                .surfaces
+                .iter()
+                .zip(&geometry.surfaces)
+                .map(|(s, g)| {
+                    let (c, n) = (s.lattice.chordwise * chordwise, s.lattice.spanwise * spanwise);
+                    morph_geometry::LiftingSurface::new(g.wing.clone(), c, n, morph_geometry::Spacing::Cosine)
+                })
+                .collect();
+            let mesh = SurfaceMesh::closed(&refined, options.wake_spans * geometry.reference.span)?;
+            let panels = PanelMethod::new(mesh, geometry.reference, PanelOptions::default())?;
+            // Pressure integration gives the forces; the far field gives the induced drag.
+            let with_far_field_drag =
+                |s: crate::PanelSolution| Coefficients { drag: s.trefftz.drag, ..s.total.coefficients };
+            let zero = with_far_field_drag(panels.solve(&FlowCondition::new(speed, 0.0))?);
+            let (at, mut d) = panels.derivatives(&FlowCondition::new(speed, options.alpha))?;
+            let h = 1e-4;
+            let drag = |a: f64| -> Result<f64> { Ok(panels.solve(&FlowCondition::new(speed, a))?.trefftz.drag) };
+            d.alpha.drag = (drag(options.alpha + h)? - drag(options.alpha - h)?) / (2.0 * h);
+            d.controls = lattice.derivatives(&FlowCondition::new(speed, options.alpha))?.1.controls;
+            (zero, with_far_field_drag(at), d)
+        }
+    };
+    Ok(row(definition, &zero, &at, &d, options.alpha, &geometry.reference))
+}
+
+fn row(
+    definition: &AircraftDefinition,
+    zero: &Coefficients,
+    at: &Coefficients,
+    d: &StabilityDerivatives,
+    alpha: f64,
+    r: &morph_geometry::Reference,
+) -> Vec<f64> {
+    let controls = definition.controls();
+    let flow = [&d.alpha, &d.beta, &d.roll_rate, &d.pitch_rate, &d.yaw_rate];
+    let mut out = Vec::new();
+    for load in Load::ALL {
+        out.push(match load {
+            // The tangent of the drag polar at the linearisation angle, plus the profile drag.
+            Load::Drag => at.drag - d.alpha.drag * alpha + definition.cd0,
+            _ => of(zero, load),
+        });
+        out.extend(flow.iter().map(|c| of(c, load)));
+        out.extend(
+            controls.iter().map(|name| d.controls.iter().find(|(n, _)| n == name).map_or(0.0, |(_, c)| of(c, load))),
+        );
+    }
+    out.extend([r.area, r.chord, r.span]);
+    out
+}
+
+/// One shard of a database: the coefficients of a contiguous range of the grid's nodes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Shard {
+    /// The nodes, in the grid's row-major numbering.
+    pub nodes: Range<usize>,
+    /// Each node's coefficients, in the order of [`keys`].
+    pub rows: Vec<Vec<f64>>,
+}
+
+/// The nodes of shard `index` of `count` (0-based) of a grid of `total` nodes: contiguous, the
+/// first `total % count` shards one node larger.
+pub fn shard_nodes(total: usize, index: usize, count: usize) -> Result<Range<usize>> {
+    if count == 0 || index >= count {
+        return Err(PanelError::Database(format!("shard {index} of {count} (0 <= index < count)")));
+    }
+    let (size, extra) = (total / count, total % count);
+    let start = index * size + index.min(extra);
+    Ok(start..start + size + usize::from(index < extra))
+}
+
+/// Shard `index` of `count` of the database over `grid`, solved in parallel; `progress` is told how
+/// many of the shard's nodes are done after each one.
+pub fn build_shard(
+    definition: &AircraftDefinition,
+    grid: &Grid,
+    options: &DatabaseOptions,
+    (index, count): (usize, usize),
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Shard> {
+    definition.validate()?;
+    if grid.axes().len() != definition.parameters.len() {
+        return Err(PanelError::Database(format!(
+            "a grid of {} axes for {} morph parameters",
+            grid.axes().len(),
+            definition.parameters.len()
+        )));
+    }
+    let nodes = shard_nodes(grid.node_count(), index, count)?;
+    let states = grid.node_states();
+    let done = AtomicUsize::new(0);
+    let rows = states[nodes.clone()]
+        .par_iter()
+        .map(|s| {
+            let row = coefficients(definition, s.values(), options);
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1, nodes.len());
+            row
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(Shard { nodes, rows })
+}
+
+/// The database over `grid` in one piece.
+pub fn build(
+    definition: &AircraftDefinition,
+    grid: &Grid,
+    options: &DatabaseOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<CoefficientTables> {
+    merge(definition, grid, &[build_shard(definition, grid, options, (0, 1), progress)?])
+}
+
+/// The tables of a grid from shards that together cover every node once.
+pub fn merge(definition: &AircraftDefinition, grid: &Grid, shards: &[Shard]) -> Result<CoefficientTables> {
+    let keys = keys(definition);
+    let total = grid.node_count();
+    let mut columns = vec![vec![f64::NAN; total]; keys.len()];
+    let mut seen = vec![false; total];
+    for shard in shards {
+        if shard.nodes.end > total || shard.rows.len() != shard.nodes.len() {
+            return Err(PanelError::Database(format!("a shard of nodes {:?} for a grid of {total}", shard.nodes)));
+        }
+        for (node, row) in shard.nodes.clone().zip(&shard.rows) {
+            if seen[node] || row.len() != keys.len() {
+                return Err(PanelError::Database(format!("node {node} given twice or with missing coefficients")));
+            }
+            seen[node] = true;
+            for (column, v) in columns.iter_mut().zip(row) {
+                column[node] = *v;
+            }
+        }
+    }
+    if let Some(missing) = seen.iter().position(|s| !s) {
+        return Err(PanelError::Database(format!("node {missing} is in no shard")));
+    }
+    let mut tables = CoefficientTables::new(grid.clone()).with_controls(definition.controls())?;
+    for (key, values) in keys.into_iter().zip(columns) {
+        tables.insert(key, values)?;
+    }
+    Ok(tables)
+}

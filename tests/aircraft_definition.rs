@@ -1,0 +1,150 @@
+//! The aircraft definition through the whole chain: the shipped file reads and writes back, bad
+//! files name their field, the database of a definition is its lattice's solution node by node and
+//! the same whole or in shards, and the aircraft it defines trims and has named modes.
+
+use approx::assert_relative_eq;
+use morph_dynamics::control::linearize::Scheme;
+use morph_dynamics::control::modes::{modes_by_states, ModeKind};
+use morph_dynamics::control::six_dof::{linearize_six_dof, Positions};
+use morph_dynamics::control::trim::{trim, TrimBounds, TrimTarget};
+use morph_dynamics::dynamics::aero::TableAero;
+use morph_dynamics::dynamics::coefficient::{Coefficient, Load, Variable};
+use morph_dynamics::dynamics::definition;
+use morph_dynamics::dynamics::morph::{MorphState, Morphing};
+use morph_dynamics::dynamics::table::{Axis, Bounds, CoefficientTables, Grid};
+use morph_dynamics::geometry::definition::AircraftDefinition;
+use morph_dynamics::geometry::{GeometryError, Lattice};
+use morph_dynamics::panel::database::{self, DatabaseOptions};
+use morph_dynamics::panel::{FlowCondition, VlmOptions, VortexLattice};
+use proptest::prelude::*;
+
+const GLIDER: &str = include_str!("../examples/data/aircraft/swept_glider.json");
+
+fn glider() -> AircraftDefinition {
+    AircraftDefinition::from_json(GLIDER).unwrap()
+}
+
+/// A coarse grid: two points per parameter.
+fn coarse(def: &AircraftDefinition) -> Grid {
+    Grid::new(def.parameters.iter().map(|p| Axis::new(&p.name, vec![p.min, p.max]).unwrap()).collect()).unwrap()
+}
+
+#[test]
+fn the_shipped_file_reads_and_writes_back() {
+    let def = glider();
+    assert_eq!(def.parameters.len(), 3);
+    assert_eq!(def.controls(), ["aileron", "elevator", "rudder"]);
+    assert_eq!(AircraftDefinition::from_json(&def.to_json().unwrap()).unwrap(), def);
+}
+
+#[test]
+fn bad_files_name_the_field_and_the_reason() {
+    let field = |text: &str| match AircraftDefinition::from_json(text) {
+        Err(GeometryError::Definition { field, reason }) => format!("{field}: {reason}"),
+        other => panic!("expected a definition error, got {other:?}"),
+    };
+    let misspelt = GLIDER.replace("\"per\": { \"span\": 0.4 }", "\"per\": { \"spam\": 0.4 }");
+    assert!(field(&misspelt).starts_with("surfaces[0].shape.span.per.spam: names no morph parameter"));
+    let heavy = GLIDER.replace("\"mass\": 0.9,", "\"mass\": -0.9,");
+    assert!(field(&heavy).starts_with("mass[0].mass"));
+    let range = GLIDER.replace("\"default\": 0.0524", "\"default\": 0.5");
+    assert!(field(&range).starts_with("parameters[2].default"));
+    let missing = GLIDER.replace("\"root_chord\": 0.22,", "");
+    assert!(field(&missing).contains("missing field `root_chord`"), "{}", field(&missing));
+    let folded = GLIDER.replace("\"sweep\": 0.35", "\"sweep\": 1.6");
+    assert!(field(&folded).starts_with("surfaces[2]"), "{}", field(&folded));
+}
+
+/// At a node the table holds what the lattice of that shape, solved about that shape's centre of
+/// gravity, gives (to the last digit: it is the same solve).
+#[test]
+fn the_database_is_the_lattice_at_every_node() {
+    let def = glider();
+    let grid = coarse(&def);
+    let options = DatabaseOptions::default();
+    let tables = database::build(&def, &grid, &options, &|_, _| {}).unwrap();
+    let node = [1.0, 0.0, 0.1745];
+    let cg = def.centre_of_gravity(&node).unwrap();
+    let geometry = def.geometry(&node, cg).unwrap();
+    let lattice =
+        VortexLattice::new(Lattice::new(&geometry.surfaces).unwrap(), geometry.reference, VlmOptions::default())
+            .unwrap();
+    let (_, d) = lattice.derivatives(&FlowCondition::new(def.cruise.speed, options.alpha)).unwrap();
+    let at = |key| tables.at(&key, &MorphState::new(&node).unwrap(), Bounds::Error).unwrap();
+    assert_relative_eq!(at(Coefficient::of(Load::Lift, Variable::Alpha)), d.alpha.lift, max_relative = 1e-12);
+    assert_relative_eq!(at(Coefficient::of(Load::Roll, Variable::Beta)), d.beta.roll, max_relative = 1e-12);
+    assert_relative_eq!(at(Coefficient::of(Load::Yaw, Variable::YawRate)), d.yaw_rate.yaw, max_relative = 1e-12);
+    let aileron = d.controls.iter().find(|(n, _)| n == "aileron").unwrap().1;
+    assert_relative_eq!(at(Coefficient::of(Load::Roll, Variable::Control(0))), aileron.roll, max_relative = 1e-12);
+    assert_relative_eq!(at(Coefficient::ReferenceSpan), geometry.reference.span, max_relative = 1e-12);
+    // Dihedral gives the wing its roll stiffness: C_lβ more negative at 10° than at 0°.
+    let flat =
+        tables.at(&Coefficient::of(Load::Roll, Variable::Beta), &MorphState::from([1.0, 0.0, 0.0]), Bounds::Error);
+    assert!(at(Coefficient::of(Load::Roll, Variable::Beta)) < flat.unwrap() - 0.01);
+    // The long CSV reads back to the same tables.
+    let back = CoefficientTables::from_csv(&tables.to_csv("round trip"), grid.clone(), def.controls()).unwrap();
+    for key in tables.keys() {
+        for (a, b) in back.values(key).unwrap().iter().zip(tables.values(key).unwrap()) {
+            assert_relative_eq!(a, b, max_relative = 1e-11);
+        }
+    }
+}
+
+#[test]
+fn shards_merge_into_the_whole_database() {
+    let def = glider();
+    let grid = coarse(&def);
+    let options = DatabaseOptions::default();
+    let whole = database::build(&def, &grid, &options, &|_, _| {}).unwrap();
+    let shards: Vec<_> =
+        (0..3).map(|i| database::build_shard(&def, &grid, &options, (i, 3), &|_, _| {}).unwrap()).collect();
+    assert_eq!(database::merge(&def, &grid, &shards).unwrap(), whole);
+    assert!(database::merge(&def, &grid, &shards[..2]).is_err(), "a missing shard");
+    assert!(database::merge(
+        &def,
+        &grid,
+        &[shards[0].clone(), shards[0].clone(), shards[1].clone(), shards[2].clone()]
+    )
+    .is_err());
+    assert!(database::build_shard(&def, &grid, &options, (3, 3), &|_, _| {}).is_err());
+}
+
+/// The aircraft the definition defines, with its database, trims in level flight (every balance to
+/// 1e-8 of the weight), and its eight rigid-body roots are named.
+#[test]
+fn the_defined_aircraft_trims_and_has_its_modes() {
+    let def = glider();
+    let tables = database::build(&def, &coarse(&def), &DatabaseOptions::default(), &|_, _| {}).unwrap();
+    let state = definition::morph_state(&def, &[("sweep", 0.2)]).unwrap();
+    let reference = [Coefficient::ReferenceArea, Coefficient::ReferenceChord, Coefficient::ReferenceSpan]
+        .map(|k| tables.at(&k, &state, Bounds::Error).unwrap());
+    let aero = TableAero::new(tables, reference, &[]).unwrap();
+    let aircraft = definition::aircraft(&def, Morphing::fixed(state).unwrap(), aero).unwrap();
+    let target =
+        TrimTarget { airspeed: def.cruise.speed, altitude: def.cruise.altitude, flight_path_angle: 0.0, time: 0.0 };
+    let t = trim(&aircraft, &target, &TrimBounds::default()).unwrap();
+    let dx = aircraft.derivative(0.0, &t.state, &t.controls).unwrap();
+    assert!(dx.fixed_rows::<6>(0).amax() < 1e-8, "{dx}");
+    let states = ["u", "v", "w", "p", "q", "r", "phi", "theta"];
+    let full = linearize_six_dof(&aircraft, &t.state, &t.controls, 0.0, Positions::Dropped, Scheme::Central).unwrap();
+    let modes = modes_by_states(&full.select(&states, &["elevator"]).unwrap().a, &states).unwrap();
+    for kind in [ModeKind::ShortPeriod, ModeKind::Phugoid, ModeKind::DutchRoll, ModeKind::Roll, ModeKind::Spiral] {
+        assert_eq!(modes.iter().filter(|m| m.kind == kind).count(), 1, "{kind:?} in {modes:?}");
+    }
+    // Sweeping moves the battery aft: the centre of gravity at 0.2 rad is behind the default one.
+    assert!(definition::cg_offset(&def, &state).unwrap().x < -0.05);
+}
+
+proptest! {
+    /// Shards of any count cover the nodes once each, in order.
+    #[test]
+    fn shards_cover_every_node_once(total in 0usize..500, count in 1usize..40) {
+        let mut next = 0;
+        for i in 0..count {
+            let r = database::shard_nodes(total, i, count).unwrap();
+            prop_assert_eq!(r.start, next);
+            next = r.end;
+        }
+        prop_assert_eq!(next, total);
+    }
+}
