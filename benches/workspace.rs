@@ -45,6 +45,22 @@ fn bench(c: &mut Criterion) {
             black_box(modes(&linearize_longitudinal(&aircraft, &t, 0.0).unwrap().a).unwrap())
         })
     });
+    // The second aircraft's database per node: its 27-node grid, the yardstick being one
+    // lattice solve with derivatives of its default shape (the database's work per node).
+    let glider = morph_dynamics::geometry::definition::AircraftDefinition::from_json(include_str!(
+        "../examples/data/aircraft/swept_glider.json"
+    ))
+    .unwrap();
+    let grid = morph_dynamics::panel::database::grid(&glider).unwrap();
+    let options = morph_dynamics::panel::database::DatabaseOptions::default();
+    group.bench_function("glider_database_27", |b| {
+        b.iter(|| black_box(morph_dynamics::panel::database::build(&glider, &grid, &options, &|_, _| {}).unwrap()))
+    });
+    group.bench_function("glider_one_node", |b| {
+        b.iter(|| {
+            black_box(morph_dynamics::panel::database::coefficients(&glider, &glider.defaults(), &options).unwrap())
+        })
+    });
     group.finish();
 }
 
