@@ -59,18 +59,48 @@ pub fn body(definition: &AircraftDefinition, morphing: &Morphing) -> Result<Body
         .mass
         .iter()
         .map(|m| {
-            let base = to_body(m.position_at(&names, &zero) - origin);
-            let motion = match m.travel(&names) {
-                None => Motion::Fixed(base),
-                Some((k, per)) => Motion::Slide {
-                    base,
-                    direction: to_body(per),
-                    schedule: morphing
-                        .schedule(k)
-                        .ok_or(DynamicsError::MorphDimension { expected: names.len(), found: morphing.len() })?,
-                },
+            let schedule = |k: usize| {
+                morphing
+                    .schedule(k)
+                    .ok_or(DynamicsError::MorphDimension { expected: names.len(), found: morphing.len() })
             };
-            // Principal moments about axes the turn to body axes keeps (a half-turn about y).
+            let motion = match (&m.pivot, m.travel(&names)) {
+                (None, None) => Motion::Fixed(to_body(m.position_at(&names, &zero) - origin)),
+                (None, Some((k, per))) => Motion::Slide {
+                    base: to_body(m.position_at(&names, &zero) - origin),
+                    direction: to_body(per),
+                    schedule: schedule(k)?,
+                },
+                (Some(pivot), slide) => {
+                    let point = Vector3::from(pivot.point);
+                    let unturned = Vector3::from_iterator(m.position.iter().map(|v| v.at(&names, &zero)));
+                    let base = pivot.angle.at(&names, &zero);
+                    let angle = match pivot.angle.slopes().next() {
+                        None => Schedule::constant(base)?,
+                        Some((name, slope)) => {
+                            let k = names.iter().position(|n| n == name).ok_or(DynamicsError::MorphDimension {
+                                expected: names.len(),
+                                found: morphing.len(),
+                            })?;
+                            schedule(k)?.affine(base, slope)?
+                        }
+                    };
+                    let (extension, per) = match slide {
+                        Some((k, per)) => (schedule(k)?, per),
+                        None => (Schedule::STILL, Vector3::zeros()),
+                    };
+                    Motion::Pivot {
+                        pivot: to_body(point - origin),
+                        arm: to_body(unturned - point),
+                        axis: to_body(Vector3::from(pivot.axis)),
+                        schedule: angle,
+                        slide: to_body(per),
+                        extension,
+                    }
+                }
+            };
+            // Principal moments about axes the turn to body axes keeps (a half-turn about y); a
+            // pivoting part's turn with its angle is the body's business.
             let inertia = Matrix3::from_diagonal(&Vector3::from(m.inertia));
             Ok(Part { name: m.name.clone(), mass: m.mass, inertia, motion })
         })
@@ -120,12 +150,14 @@ mod tests {
                     mass: 1.0,
                     position: [Value::Fixed(0.1), 0.0.into(), 0.0.into()],
                     inertia: [0.01, 0.02, 0.03],
+                    pivot: None,
                 },
                 MassDefinition {
                     name: "battery".into(),
                     mass: 0.5,
                     position: [Value::linear(0.0, &[("sweep", 0.4)]), 0.0.into(), 0.0.into()],
                     inertia: [0.0; 3],
+                    pivot: None,
                 },
             ],
             ..AircraftDefinition::default()

@@ -119,6 +119,15 @@ impl Schedule {
         }
     }
 
+    /// The schedule of $a + b\,s(t)$: the same course in time, its values scaled and offset.
+    pub fn affine(self, offset: f64, scale: f64) -> Result<Self> {
+        Ok(Self {
+            from: finite("schedule offset", offset)? + finite("schedule scale", scale)? * self.from,
+            to: offset + scale * self.to,
+            ..self
+        })
+    }
+
     /// The final value.
     pub fn end_value(&self) -> f64 {
         self.to

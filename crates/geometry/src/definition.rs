@@ -200,6 +200,11 @@ pub struct SurfaceDefinition {
     /// A fin: one half standing up from the root (span along +z), not mirrored.
     #[cfg_attr(feature = "serde", serde(default))]
     pub vertical: bool,
+    /// Halves that pivot about their root quarter-chord point with their sections kept
+    /// streamwise: `span` is then measured along the quarter-chord line, so that sweeping shortens
+    /// the projected span by $\cos\Lambda$ (the thesis MAV's mechanism).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub pivoting: bool,
     /// Its control surfaces.
     #[cfg_attr(feature = "serde", serde(default))]
     pub controls: Vec<ControlDefinition>,
@@ -297,6 +302,7 @@ impl SurfaceDefinition {
             origin: Default::default(),
             shape: ShapeDefinition::fixed(p),
             vertical: false,
+            pivoting: false,
             controls: Vec::new(),
             lattice: LatticeDensity::default(),
         }
@@ -304,7 +310,10 @@ impl SurfaceDefinition {
 
     /// The wing at the parameter values `p`, sections at the control surfaces' ends.
     pub fn build(&self, names: &[String], p: &[f64]) -> Result<Wing> {
-        let shape = self.shape.at(names, p);
+        let mut shape = self.shape.at(names, p);
+        if self.pivoting {
+            shape.span *= shape.sweep.cos();
+        }
         let origin = Vector3::from_iterator(self.origin.iter().map(|v| v.at(names, p)));
         // A fin is one half: build the mirrored planform of twice its span and keep the right half.
         let planform =
@@ -361,15 +370,47 @@ pub struct MassDefinition {
     /// Own principal moments about its centre, geometry axes (Ixx, Iyy, Izz), kg·m².
     #[cfg_attr(feature = "serde", serde(default))]
     pub inertia: [f64; 3],
+    /// A part that turns: its centre (and its own axes) turned about this pivot by an angle that
+    /// is a value of one parameter (a wing half that sweeps). `position` is then where it is at
+    /// zero angle, and may still slide with another parameter along the turning arm.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub pivot: Option<PivotDefinition>,
+}
+
+/// A pivot a mass turns about.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct PivotDefinition {
+    /// The pivot point, geometry axes, m.
+    pub point: [f64; 3],
+    /// The rotation axis (normalised on use), geometry axes.
+    pub axis: [f64; 3],
+    /// The angle, rad: a value of at most one parameter.
+    pub angle: Value,
+}
+
+impl PivotDefinition {
+    /// The rotation at the parameter values `p`.
+    pub fn rotation(&self, names: &[String], p: &[f64]) -> nalgebra::Rotation3<f64> {
+        let axis = nalgebra::Unit::new_normalize(Vector3::from(self.axis));
+        nalgebra::Rotation3::from_axis_angle(&axis, self.angle.at(names, p))
+    }
 }
 
 impl MassDefinition {
     /// Its centre at the parameter values `p`.
     pub fn position_at(&self, names: &[String], p: &[f64]) -> Vector3<f64> {
-        Vector3::from_iterator(self.position.iter().map(|v| v.at(names, p)))
+        let unturned = Vector3::from_iterator(self.position.iter().map(|v| v.at(names, p)));
+        match &self.pivot {
+            None => unturned,
+            Some(pivot) => {
+                let point = Vector3::from(pivot.point);
+                point + pivot.rotation(names, p) * (unturned - point)
+            }
+        }
     }
 
-    /// The parameter it moves with and its centre's travel per unit of it, if it moves.
+    /// The parameter its (unturned) centre slides with and the travel per unit of it, if it slides.
     pub fn travel(&self, names: &[String]) -> Option<(usize, Vector3<f64>)> {
         let mut moving = None;
         for (axis, v) in self.position.iter().enumerate() {
@@ -564,8 +605,24 @@ impl AircraftDefinition {
             if moving.len() > 1 {
                 return Err(invalid(&format!("{field}.position"), "moves with more than one parameter"));
             }
+            if let Some(pivot) = &m.pivot {
+                pivot.angle.check(&format!("{field}.pivot.angle"), &names)?;
+                if pivot.angle.slopes().count() > 1 {
+                    return Err(invalid(&format!("{field}.pivot.angle"), "depends on more than one parameter"));
+                }
+                let axis = Vector3::from(pivot.axis);
+                if !(axis.norm() > 1e-9) || pivot.point.iter().chain(&pivot.axis).any(|v| !v.is_finite()) {
+                    return Err(invalid(&format!("{field}.pivot"), "needs a finite point and a non-zero axis"));
+                }
+            }
             let [a, b, c] = m.inertia;
-            if m.inertia.iter().any(|v| !(v.is_finite() && *v >= 0.0)) || a > b + c || b > a + c || c > a + b {
+            // A plate's moments sit on the triangle inequality's edge: allow its rounding.
+            let over = |x: f64, y: f64, z: f64| x > (y + z) * (1.0 + 1e-12);
+            if m.inertia.iter().any(|v| !(v.is_finite() && *v >= 0.0))
+                || over(a, b, c)
+                || over(b, a, c)
+                || over(c, a, b)
+            {
                 return Err(invalid(
                     &format!("{field}.inertia"),
                     "must be non-negative and obey the triangle inequality",
