@@ -7,11 +7,12 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use morph_dynamics::control::longitudinal::linearize_longitudinal;
 use morph_dynamics::control::modes::modes;
 use morph_dynamics::control::trim::{trim, TrimBounds, TrimTarget};
-use morph_dynamics::database::{self, DatabaseOptions};
 use morph_dynamics::dynamics::mav::{ThesisMav, CRUISE_ALTITUDE, CRUISE_SPEED};
 use morph_dynamics::dynamics::morph::MorphState;
 use morph_dynamics::dynamics::morph::Morphing;
+use morph_dynamics::geometry::definition::AircraftDefinition;
 use morph_dynamics::geometry::AvlGeometry;
+use morph_dynamics::panel::database::{self, DatabaseOptions};
 use morph_dynamics::panel::{FlowCondition, VlmOptions, VortexLattice};
 use std::hint::black_box;
 use std::path::Path;
@@ -29,12 +30,13 @@ fn bench(c: &mut Criterion) {
         })
     });
     let mav = ThesisMav::default();
-    let grid = database::thesis_grid();
+    let file = AircraftDefinition::thesis_mav();
+    let grid = database::grid(&file).unwrap();
     group.bench_function("thesis_database_77", |b| {
-        b.iter(|| black_box(database::build(&mav, &grid, &DatabaseOptions::default(), &|_, _| {}).unwrap()))
+        b.iter(|| black_box(database::build(&file, &grid, &DatabaseOptions::default(), &|_, _| {}).unwrap()))
     });
-    let tables = database::build(&mav, &grid, &DatabaseOptions::default(), &|_, _| {}).unwrap();
-    let aero = mav.aero().unwrap().with_tables(tables).unwrap();
+    let tables = database::build(&file, &grid, &DatabaseOptions::default(), &|_, _| {}).unwrap();
+    let aero = mav.aero().unwrap().with_tables(tables.select(&morph_dynamics::dynamics::mav::TABLES).unwrap()).unwrap();
     let target = TrimTarget { airspeed: CRUISE_SPEED, altitude: CRUISE_ALTITUDE, flight_path_angle: 0.0, time: 0.0 };
     group.bench_function("trim_linearise_modes", |b| {
         b.iter(|| {
@@ -47,10 +49,7 @@ fn bench(c: &mut Criterion) {
     });
     // The second aircraft's database per node: its 27-node grid, the yardstick being one
     // lattice solve with derivatives of its default shape (the database's work per node).
-    let glider = morph_dynamics::geometry::definition::AircraftDefinition::from_json(include_str!(
-        "../examples/data/aircraft/swept_glider.json"
-    ))
-    .unwrap();
+    let glider = AircraftDefinition::from_json(include_str!("../examples/data/aircraft/swept_glider.json")).unwrap();
     let grid = morph_dynamics::panel::database::grid(&glider).unwrap();
     let options = morph_dynamics::panel::database::DatabaseOptions::default();
     group.bench_function("glider_database_27", |b| {

@@ -32,7 +32,6 @@ use morph_dynamics::control::place::Method;
 use morph_dynamics::control::sas::{AltitudeHold, OnlineAltitudeHold, ScheduledAltitudeHold};
 use morph_dynamics::control::six_dof::{linearize_six_dof, Positions};
 use morph_dynamics::control::trim::{trim, Trim, TrimBounds, TrimTarget};
-use morph_dynamics::database::{self, DatabaseOptions};
 use morph_dynamics::dynamics::aero::{Controls, TableAero};
 use morph_dynamics::dynamics::aircraft::{Aircraft, State};
 use morph_dynamics::dynamics::coefficient::{Coefficient, Load, Variable};
@@ -43,11 +42,19 @@ use morph_dynamics::dynamics::morph::MorphState;
 use morph_dynamics::dynamics::morph::Morphing;
 use morph_dynamics::dynamics::schedule::Schedule;
 use morph_dynamics::dynamics::table::{Bounds, CoefficientTables};
+use morph_dynamics::geometry::definition::AircraftDefinition;
 use morph_dynamics::nalgebra::{Complex, DMatrix, DVector};
+use morph_dynamics::panel::database::{self, DatabaseOptions};
 use std::error::Error;
 use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;
+
+/// The thesis's morph grid (sweep 0–30° by 5°, span change 0–100 % by 10 %), the default
+/// aircraft file's.
+fn thesis_grid() -> Result<morph_dynamics::dynamics::table::Grid> {
+    Ok(database::grid(&AircraftDefinition::thesis_mav())?)
+}
 
 /// The coefficients of the thesis's Tables 2.2–2.9 (the elevator is control 0 of both tables).
 const THESIS_COEFFICIENTS: [Coefficient; 8] = [
@@ -76,11 +83,14 @@ fn main() -> Result<()> {
     let use_surfaces = std::env::args().any(|a| a == "surfaces");
     let mav = ThesisMav::default();
 
-    // 1. The database.
-    let grid = database::thesis_grid();
+    // 1. The database, from the default aircraft's file; the thesis's model flies its thirteen
+    // longitudinal tables (and constant lateral derivatives).
+    let file = AircraftDefinition::thesis_mav();
+    let grid = thesis_grid()?;
     let bar = common::progress_bar(grid.node_count() as u64, "database");
     let progress = |_done: usize, _total: usize| bar.inc(1);
-    let ours = database::build(&mav, &grid, &DatabaseOptions::default(), &progress)?;
+    let ours = database::build(&file, &grid, &DatabaseOptions::default(), &progress)?
+        .select(&morph_dynamics::dynamics::mav::TABLES)?;
     bar.finish_and_clear();
     let provenance = "Longitudinal coefficients of the thesis MAV over its morph grid, computed by morph-panel's vortex lattice\n\
                       (example thesis_study; lattice 8 x 16 per wing half, 4 x 6 on the tails; about each configuration's cg,\n\
@@ -324,7 +334,7 @@ type ControlLaw<'a> = dyn Fn(f64, &State) -> morph_dynamics::dynamics::Result<Co
 /// The altitude hold designed at every point of the database's morph grid (each shape trimmed
 /// at cruise, its own short period kept), engaged at `engage`.
 fn scheduled_sas(mav: &ThesisMav, table: &TableAero, engage: f64) -> Result<ScheduledAltitudeHold> {
-    let grid = database::thesis_grid();
+    let grid = thesis_grid()?;
     let design = |s: MorphState| -> morph_dynamics::control::Result<AltitudeHold> {
         let a = with_aero(mav, Morphing::fixed(s)?, table.clone())?;
         let t = trim(&a, &cruise(0.0), &TrimBounds::default())?;
@@ -531,7 +541,7 @@ fn lateral_modes_of(aircraft: &Aircraft<TableAero>, trim: &Trim) -> Result<Vec<M
 /// `modes_grid.csv`: every longitudinal and lateral mode at every point of the morph grid.
 fn write_grid_modes(out: &Path, mav: &ThesisMav, table: &TableAero) -> Result<()> {
     let mut csv = String::from("sweep_deg,span_pct,mode,re,im,wn_radps,zeta\n");
-    for shape in database::thesis_grid().node_states() {
+    for shape in thesis_grid()?.node_states() {
         let (sweep, span) = ThesisMav::parameters(&shape)?;
         {
             let aircraft = with_aero(mav, Morphing::fixed(shape)?, table.clone())?;
@@ -692,7 +702,7 @@ fn lateral_study(out: &Path, mav: &ThesisMav, table: &TableAero, summary: &mut S
     let aircraft = with_aero(mav, morph(0.0, 1.0, 9.0)?, table.clone())?;
     let initial = trim(&aircraft, &cruise(0.0), &TrimBounds::default())?;
     let fixed = LateralHold::design(&aircraft, &initial, 0.0, &weights, 0.0)?;
-    let grid = database::thesis_grid();
+    let grid = thesis_grid()?;
     let design = |state: MorphState| -> morph_dynamics::control::Result<LateralHold> {
         let a = with_aero(mav, Morphing::fixed(state)?, table.clone())?;
         let t = trim(&a, &cruise(0.0), &TrimBounds::default())?;

@@ -48,11 +48,6 @@ pub mod dynamics {
     pub use morph_dynamics_core::*;
 }
 
-/// Coefficient databases over the morph grid from the vortex-lattice solver.
-#[cfg(all(feature = "panel", feature = "dynamics"))]
-#[cfg_attr(docsrs, doc(cfg(all(feature = "panel", feature = "dynamics"))))]
-pub mod database;
-
 /// Level flight and modes of an aircraft from AVL geometry and mass files.
 #[cfg(all(feature = "panel", feature = "control"))]
 #[cfg_attr(docsrs, doc(cfg(all(feature = "panel", feature = "control"))))]

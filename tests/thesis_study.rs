@@ -6,28 +6,36 @@
 use morph_dynamics::control::place::Method;
 use morph_dynamics::control::sas::AltitudeHold;
 use morph_dynamics::control::trim::{trim, TrimBounds, TrimTarget};
-use morph_dynamics::database::{self, DatabaseOptions};
 use morph_dynamics::dynamics::aero::{Controls, TableAero};
 use morph_dynamics::dynamics::aircraft::{Aircraft, State};
 use morph_dynamics::dynamics::integrate::{rk4, Trajectory};
-use morph_dynamics::dynamics::mav::{ThesisMav, CRUISE_ALTITUDE, CRUISE_SPEED};
+use morph_dynamics::dynamics::mav::{ThesisMav, CRUISE_ALTITUDE, CRUISE_SPEED, TABLES};
 use morph_dynamics::dynamics::morph::Morphing;
 use morph_dynamics::dynamics::schedule::Schedule;
 use morph_dynamics::dynamics::table::Grid;
-use morph_dynamics::geometry::thesis::MavLattice;
+use morph_dynamics::geometry::definition::AircraftDefinition;
 use morph_dynamics::nalgebra::Complex;
+use morph_dynamics::panel::database::{self, DatabaseOptions};
 use std::sync::OnceLock;
 
 const START: f64 = 11.0;
 
+/// The default aircraft's file with coarser lattices: wing chordwise and spanwise, tails chordwise
+/// and spanwise.
+fn coarse([wc, ws, tc, ts]: [usize; 4]) -> AircraftDefinition {
+    let mut def = AircraftDefinition::thesis_mav();
+    for (k, s) in def.surfaces.iter_mut().enumerate() {
+        (s.lattice.chordwise, s.lattice.spanwise) = if k == 0 { (wc, ws) } else { (tc, ts) };
+    }
+    def
+}
+
 fn aero() -> &'static TableAero {
     static AERO: OnceLock<TableAero> = OnceLock::new();
     AERO.get_or_init(|| {
-        let mut options = DatabaseOptions::default();
-        options.lattice = MavLattice { wing_chordwise: 4, wing_spanwise: 8, tail_chordwise: 2, tail_spanwise: 3 };
         let grid = Grid::sweep_span(vec![0.0, 15f64.to_radians(), 30f64.to_radians()], vec![0.0, 0.5, 1.0]).unwrap();
-        let tables = database::build(&ThesisMav::default(), &grid, &options, &|_, _| {}).unwrap();
-        ThesisMav::default().aero().unwrap().with_tables(tables).unwrap()
+        let tables = database::build(&coarse([4, 8, 2, 3]), &grid, &DatabaseOptions::default(), &|_, _| {}).unwrap();
+        ThesisMav::default().aero().unwrap().with_tables(tables.select(&TABLES).unwrap()).unwrap()
     })
 }
 
@@ -99,13 +107,12 @@ fn sas_during_the_morph_holds_altitude_closer_than_after() {
 /// solved on its own, and the results are gathered in grid order).
 #[test]
 fn database_build_is_bit_identical_run_to_run() {
-    let mut options = DatabaseOptions::default();
-    options.lattice = MavLattice { wing_chordwise: 3, wing_spanwise: 6, tail_chordwise: 2, tail_spanwise: 3 };
     let grid = Grid::sweep_span(vec![0.0, 30f64.to_radians()], vec![0.0, 0.5, 1.0]).unwrap();
-    let build = || database::build(&ThesisMav::default(), &grid, &options, &|_, _| {}).unwrap();
+    let def = coarse([3, 6, 2, 3]);
+    let build = || database::build(&def, &grid, &DatabaseOptions::default(), &|_, _| {}).unwrap();
     let (a, b) = (build(), build());
     let bits = |t: &morph_dynamics::dynamics::table::CoefficientTables| -> Vec<u64> {
-        database::COEFFICIENTS
+        t.keys()
             .iter()
             .flat_map(|key| t.values(key).unwrap_or(&[]).iter().map(|v| v.to_bits()).collect::<Vec<_>>())
             .collect()

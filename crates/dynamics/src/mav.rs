@@ -260,6 +260,25 @@ impl ThesisMav {
     }
 }
 
+/// The tables the thesis's model flies: its Tables 2.2–2.9 (the elevator is control 0), $C_{D0}$,
+/// $C_{m0}$ and the reference area, chord and span; [`ThesisMav::aero`] supplies $C_{D0}$ and
+/// $C_{m0}$ as constants where a table set lacks them, and the lateral derivatives.
+pub const TABLES: [Coefficient; 13] = [
+    Coefficient::of(Load::Lift, Variable::Constant),
+    Coefficient::of(Load::Lift, Variable::Alpha),
+    Coefficient::of(Load::Lift, Variable::PitchRate),
+    Coefficient::of(Load::Lift, Variable::Control(0)),
+    Coefficient::of(Load::Drag, Variable::Constant),
+    Coefficient::of(Load::Drag, Variable::Alpha),
+    Coefficient::of(Load::Pitch, Variable::Constant),
+    Coefficient::of(Load::Pitch, Variable::Alpha),
+    Coefficient::of(Load::Pitch, Variable::PitchRate),
+    Coefficient::of(Load::Pitch, Variable::Control(0)),
+    Coefficient::ReferenceArea,
+    Coefficient::ReferenceChord,
+    Coefficient::ReferenceSpan,
+];
+
 /// The thesis's flight condition: 60 ft/s at 200 ft.
 pub const CRUISE_SPEED: f64 = 60.0 * FOOT;
 /// The thesis's altitude, m.

@@ -372,6 +372,16 @@ impl CoefficientTables {
         Ok(())
     }
 
+    /// The same grid and controls with only the tables of `keys` (each must be there).
+    pub fn select(&self, keys: &[Coefficient]) -> Result<Self> {
+        let mut out = Self::new(self.grid.clone()).with_controls(self.controls.clone())?;
+        for key in keys {
+            let values = self.values(key).ok_or_else(|| DynamicsError::MissingTable { name: self.name(key) })?;
+            out.insert(*key, values.to_vec())?;
+        }
+        Ok(out)
+    }
+
     /// The coefficients tabulated.
     pub fn keys(&self) -> &[Coefficient] {
         &self.keys

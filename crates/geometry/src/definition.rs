@@ -506,6 +506,9 @@ pub struct AircraftDefinition {
     pub cruise: CruiseDefinition,
 }
 
+/// The thesis MAV's aircraft file ([`AircraftDefinition::thesis_mav`]).
+pub const THESIS_MAV_JSON: &str = include_str!("../data/thesis_mav.json");
+
 fn invalid(field: &str, reason: &str) -> GeometryError {
     GeometryError::Definition { field: field.to_string(), reason: reason.to_string() }
 }
@@ -709,6 +712,13 @@ impl AircraftDefinition {
             }
         }
         out
+    }
+
+    /// The default aircraft: the thesis's variable-sweep, variable-span MAV (its file,
+    /// `data/thesis_mav.json` in this crate, embedded).
+    #[cfg(feature = "serde")]
+    pub fn thesis_mav() -> Self {
+        Self::from_json(THESIS_MAV_JSON).expect("the shipped thesis MAV file is valid")
     }
 
     /// Reads a definition from JSON and validates it; errors name the field and the reason.
