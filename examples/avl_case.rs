@@ -20,7 +20,7 @@
 //! With `--modes` it trims level flight (flight-path angle 0) at the airspeed `V`, m/s, with the
 //! elevator (the control named by `--elevator`, or the first whose name contains "elev"), using
 //! the lattice's quasi-steady loads and the rigid body of the mass file
-//! (`morph_dynamics::avl_flight`), and prints `alpha_deg`, `elevator_deg`, `CL` and `modes`: every
+//! (`panel::flight::avl_aircraft` trimmed and analysed by `control::level::level_flight`), and prints `alpha_deg`, `elevator_deg`, `CL` and `modes`: every
 //! eigenvalue of the linear model in 1/s as `{"name", "re", "im"}` (both members of a complex
 //! pair), named `short_period`, `phugoid`, `dutch_roll`, `roll`, `spiral`, or `real` and
 //! `oscillatory` where no name fits. `--apparent-mass` adds the surfaces' flat-plate apparent mass
@@ -28,10 +28,14 @@
 //!
 //! A file that cannot be read prints the reason (with its line) and exits with code 2.
 
-use morph_dynamics::avl_flight::{level_flight_modes, AvlFlightOptions};
+use morph_dynamics::control::level::level_flight;
 use morph_dynamics::control::modes::ModeKind;
+use morph_dynamics::control::trim::{TrimBounds, TrimTarget};
+use morph_dynamics::dynamics::aero::AeroInput;
+use morph_dynamics::dynamics::morph::MorphState;
 use morph_dynamics::geometry::{AvlGeometry, AvlMass, SurfaceMesh};
 use morph_dynamics::panel::avl_names::five;
+use morph_dynamics::panel::flight::{apparent_mass, avl_aircraft, TRIM_ALPHA, TRIM_ELEVATOR};
 use morph_dynamics::panel::source_doublet::{PanelMethod, PanelOptions};
 use morph_dynamics::panel::{FlowCondition, ResolutionWarning, StabilityDerivatives, VlmOptions, VortexLattice};
 use std::path::PathBuf;
@@ -143,10 +147,25 @@ fn modes(geometry: &AvlGeometry, file: &std::path::Path, velocity: f64, args: &A
     for line in &mass.ignored_lines {
         eprintln!("avl_case: warning: {}: line {line} ignored (not a setting or a row of numbers)", file.display());
     }
-    let mut options = AvlFlightOptions::default();
-    options.elevator = args.elevator.clone();
-    options.apparent_mass = args.apparent_mass;
-    let flight = level_flight_modes(geometry, &mass, velocity, &options).map_err(|e| e.to_string())?;
+    if !(velocity.is_finite() && velocity > 0.0) {
+        return Err(format!("--velocity {velocity}: a finite, positive airspeed in m/s"));
+    }
+    let aircraft = avl_aircraft(geometry, &mass, args.elevator.as_deref()).map_err(|e| e.to_string())?;
+    let mut bounds = TrimBounds::default();
+    (bounds.alpha, bounds.elevator) = (TRIM_ALPHA, TRIM_ELEVATOR);
+    let target = TrimTarget { airspeed: velocity, altitude: 0.0, flight_path_angle: 0.0, time: 0.0 };
+    let added = args.apparent_mass.then(|| apparent_mass(&aircraft.aero, &mass));
+    let flight = level_flight(&aircraft, &target, &bounds, added.as_ref()).map_err(|e| e.to_string())?;
+    let t = &flight.trim;
+    let input = AeroInput::from_velocity(
+        &morph_dynamics::nalgebra::Vector3::new(t.state[0], t.state[1], t.state[2]),
+        morph_dynamics::nalgebra::Vector3::zeros(),
+        mass.density,
+        t.controls,
+        MorphState::default(),
+    )
+    .map_err(|e| e.to_string())?;
+    let lift_coefficient = aircraft.aero.lift_coefficient(&input).map_err(|e| e.to_string())?;
     let mut entries = Vec::new();
     for m in &flight.modes {
         // The contract names a root at the origin `real` too.
@@ -161,8 +180,8 @@ fn modes(geometry: &AvlGeometry, file: &std::path::Path, velocity: f64, args: &A
         "{{\"alpha_deg\": {}, \"elevator_deg\": {}, \"CL\": {}, \"elevator\": \"{}\", \"velocity\": {velocity}, \"modes\": [{}]}}",
         flight.trim.alpha.to_degrees(),
         flight.trim.controls.elevator.to_degrees(),
-        flight.lift_coefficient,
-        flight.elevator.replace('"', "'"),
+        lift_coefficient,
+        aircraft.aero.elevator().replace('"', "'"),
         entries.join(", ")
     ))
 }

@@ -20,12 +20,9 @@
 mod common;
 
 use common::{line_plot, output_folder, progress_bar, Series};
-use morph_dynamics::control::linearize::Scheme;
-use morph_dynamics::control::modes::modes_by_states;
-use morph_dynamics::control::six_dof::{linearize_six_dof, Positions};
-use morph_dynamics::control::trim::{trim, Trim, TrimBounds, TrimTarget};
+use morph_dynamics::control::level::level_flight;
+use morph_dynamics::control::trim::{trim, TrimBounds, TrimTarget};
 use morph_dynamics::dynamics::aero::TableAero;
-use morph_dynamics::dynamics::aircraft::Aircraft;
 use morph_dynamics::dynamics::definition;
 use morph_dynamics::dynamics::morph::Morphing;
 use morph_dynamics::dynamics::scenario::{fly, Scenario};
@@ -39,9 +36,6 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 type Result<T> = std::result::Result<T, Box<dyn Error>>;
-
-/// The states the modes are named from (positions and heading dropped).
-const STATES: [&str; 8] = ["u", "v", "w", "p", "q", "r", "phi", "theta"];
 
 struct Arguments {
     aircraft: String,
@@ -125,17 +119,17 @@ fn run() -> Result<()> {
         let fixed = Morphing::fixed(morph_dynamics::dynamics::morph::MorphState::new(&values)?)?;
         let aircraft = definition::aircraft(&def, fixed, aero.clone())?;
         let cells: Vec<String> = values.iter().map(|v| format!("{v:.6}")).collect();
-        let t = match trim(&aircraft, &target(0.0), &TrimBounds::default()) {
-            Ok(t) => t,
+        let flight = match level_flight(&aircraft, &target(0.0), &TrimBounds::default(), None) {
+            Ok(f) => f,
             Err(e) => {
                 let _ = writeln!(trims, "{label},{},,,", cells.join(","));
                 println!("{label:>12}: no trim ({e})");
                 continue;
             }
         };
+        let (t, modes) = (&flight.trim, flight.modes);
         let (alpha, elevator) = (t.state[2].atan2(t.state[0]).to_degrees(), t.controls.elevator.to_degrees());
         let _ = writeln!(trims, "{label},{},{alpha:.4},{elevator:.4},{:.4}", cells.join(","), t.controls.throttle);
-        let modes = modes_of(&aircraft, &t)?;
         let summary: Vec<String> = modes
             .iter()
             .filter(|m| m.eigenvalue.im >= 0.0)
@@ -222,13 +216,6 @@ fn shapes(def: &AircraftDefinition) -> Vec<(String, Vec<f64>)> {
         }
     }
     out
-}
-
-/// Every named root of the rigid-body motion about a trim.
-fn modes_of(aircraft: &Aircraft<TableAero>, t: &Trim) -> Result<Vec<morph_dynamics::control::modes::Mode>> {
-    let full = linearize_six_dof(aircraft, &t.state, &t.controls, 0.0, Positions::Dropped, Scheme::Central)?;
-    let a = full.select(&STATES, &["elevator"])?.a;
-    Ok(modes_by_states(&a, &STATES)?)
 }
 
 fn plot_flight(out: &Path, def: &AircraftDefinition, h: &morph_dynamics::dynamics::history::TimeHistory) -> Result<()> {

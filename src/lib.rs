@@ -48,11 +48,6 @@ pub mod dynamics {
     pub use morph_dynamics_core::*;
 }
 
-/// Level flight and modes of an aircraft from AVL geometry and mass files.
-#[cfg(all(feature = "panel", feature = "control"))]
-#[cfg_attr(docsrs, doc(cfg(all(feature = "panel", feature = "control"))))]
-pub mod avl_flight;
-
 /// Trim, linearisation, modal analysis and pole placement.
 #[cfg(feature = "control")]
 #[cfg_attr(docsrs, doc(cfg(feature = "control")))]

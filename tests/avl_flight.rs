@@ -1,11 +1,17 @@
-//! Level flight and modes of an aircraft from AVL geometry and mass files (`avl_flight`): the trim
+//! Level flight and modes of an aircraft from AVL geometry and mass files (`panel::flight` with
+//! `control::level`, composed as the `avl_case` example does): the trim
 //! balances every force and moment, the modes are all there and named, they agree with the
 //! classical approximations from the model's own derivatives, and the mass file's units do not
 //! change them.
 
-use morph_dynamics::avl_flight::{level_flight_modes, AvlFlightOptions, LevelFlightModes};
+use morph_dynamics::control::level::{level_flight, LevelFlight};
 use morph_dynamics::control::modes::ModeKind;
+use morph_dynamics::control::trim::{TrimBounds, TrimTarget};
+use morph_dynamics::dynamics::aero::AeroInput;
+use morph_dynamics::dynamics::morph::MorphState;
 use morph_dynamics::geometry::{AvlGeometry, AvlMass};
+use morph_dynamics::nalgebra::Vector3;
+use morph_dynamics::panel::flight::{apparent_mass, avl_aircraft, TRIM_ALPHA, TRIM_ELEVATOR};
 use std::path::Path;
 
 const MASS: &str = "\
@@ -24,17 +30,57 @@ fn geometry() -> AvlGeometry {
     AvlGeometry::read(&Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/data/plane.avl")).unwrap()
 }
 
-fn flight(mass: &str, options: &AvlFlightOptions) -> LevelFlightModes {
-    level_flight_modes(&geometry(), &AvlMass::parse(mass).unwrap(), 12.0, options).unwrap()
+/// What the composition gives: the flight, and the lift coefficient at its trim.
+struct Flight {
+    flight: LevelFlight,
+    lift_coefficient: f64,
 }
 
-fn root(f: &LevelFlightModes, kind: ModeKind) -> morph_dynamics::Complex<f64> {
+impl std::ops::Deref for Flight {
+    type Target = LevelFlight;
+    fn deref(&self) -> &LevelFlight {
+        &self.flight
+    }
+}
+
+#[derive(Default)]
+struct Options {
+    elevator: Option<String>,
+    apparent_mass: bool,
+}
+
+/// Level flight at `airspeed` of the plane with the mass file `mass`, as `avl_case --modes` runs it.
+fn level(mass: &AvlMass, airspeed: f64, options: &Options) -> Result<Flight, String> {
+    let aircraft = avl_aircraft(&geometry(), mass, options.elevator.as_deref()).map_err(|e| e.to_string())?;
+    let mut bounds = TrimBounds::default();
+    (bounds.alpha, bounds.elevator) = (TRIM_ALPHA, TRIM_ELEVATOR);
+    let target = TrimTarget { airspeed, altitude: 0.0, flight_path_angle: 0.0, time: 0.0 };
+    let added = options.apparent_mass.then(|| apparent_mass(&aircraft.aero, mass));
+    let flight = level_flight(&aircraft, &target, &bounds, added.as_ref()).map_err(|e| e.to_string())?;
+    let t = &flight.trim;
+    let input = AeroInput::from_velocity(
+        &Vector3::new(t.state[0], t.state[1], t.state[2]),
+        Vector3::zeros(),
+        mass.density,
+        t.controls,
+        MorphState::default(),
+    )
+    .map_err(|e| e.to_string())?;
+    let lift_coefficient = aircraft.aero.lift_coefficient(&input).map_err(|e| e.to_string())?;
+    Ok(Flight { flight, lift_coefficient })
+}
+
+fn flight(mass: &str, options: &Options) -> Flight {
+    level(&AvlMass::parse(mass).unwrap(), 12.0, options).unwrap()
+}
+
+fn root(f: &Flight, kind: ModeKind) -> morph_dynamics::Complex<f64> {
     f.modes.iter().find(|m| m.kind == kind).unwrap_or_else(|| panic!("no {kind:?} in {:?}", f.modes)).eigenvalue
 }
 
 #[test]
 fn trim_balances_the_aircraft_and_every_mode_is_named() {
-    let f = flight(MASS, &AvlFlightOptions::default());
+    let f = flight(MASS, &Options::default());
     // Level flight: u̇ = ẇ = q̇ = 0 to the trim's tolerance, lift near the weight (thrust along the
     // body axis carries a share sin α of the drag).
     assert!(f.trim.residuals.iter().all(|r| r.abs() < 1e-8), "{:?}", f.trim.residuals);
@@ -54,7 +100,7 @@ fn trim_balances_the_aircraft_and_every_mode_is_named() {
 fn modes_agree_with_the_classical_approximations_of_the_model_itself() {
     // From the linear model's own entries (body axes, states u v w p q r φ θ):
     // short period from the (w, q) block; roll subsidence L_p; dutch roll from the (v, r) block.
-    let f = flight(MASS, &AvlFlightOptions::default());
+    let f = flight(MASS, &Options::default());
     let a = &f.state_space.a;
     let block = |i: usize, j: usize| nalgebra::Matrix2::new(a[(i, i)], a[(i, j)], a[(j, i)], a[(j, j)]);
     let eig = |m: nalgebra::Matrix2<f64>| {
@@ -90,7 +136,7 @@ fn the_mass_files_units_do_not_change_the_modes() {
             .collect();
         text += &format!("{}\n", scaled.join(" "));
     }
-    let (si, pounds) = (flight(MASS, &AvlFlightOptions::default()), flight(&text, &AvlFlightOptions::default()));
+    let (si, pounds) = (flight(MASS, &Options::default()), flight(&text, &Options::default()));
     for (a, b) in si.modes.iter().zip(&pounds.modes) {
         assert!((a.eigenvalue - b.eigenvalue).norm() < 1e-6 * (1.0 + a.eigenvalue.norm()));
     }
@@ -98,10 +144,8 @@ fn the_mass_files_units_do_not_change_the_modes() {
 
 #[test]
 fn apparent_mass_slows_the_roll_and_the_short_period() {
-    let plain = flight(MASS, &AvlFlightOptions::default());
-    let mut options = AvlFlightOptions::default();
-    options.apparent_mass = true;
-    let added = flight(MASS, &options);
+    let plain = flight(MASS, &Options::default());
+    let added = flight(MASS, &Options { apparent_mass: true, ..Options::default() });
     // The air moved with the surfaces adds inertia: the damped roots come closer to the origin.
     assert!(root(&added, ModeKind::Roll).re.abs() < root(&plain, ModeKind::Roll).re.abs());
     assert!(root(&added, ModeKind::ShortPeriod).norm() < root(&plain, ModeKind::ShortPeriod).norm());
@@ -110,12 +154,11 @@ fn apparent_mass_slows_the_roll_and_the_short_period() {
 #[test]
 fn bad_cases_are_refused() {
     let mass = AvlMass::parse(MASS).unwrap();
-    let options = AvlFlightOptions::default();
-    assert!(level_flight_modes(&geometry(), &mass, 0.0, &options).is_err());
-    assert!(level_flight_modes(&geometry(), &mass, f64::NAN, &options).is_err());
-    let mut other = AvlFlightOptions::default();
-    other.elevator = Some("no such control".into());
-    assert!(level_flight_modes(&geometry(), &mass, 12.0, &other).is_err());
+    let options = Options::default();
+    assert!(level(&mass, 0.0, &options).is_err());
+    assert!(level(&mass, f64::NAN, &options).is_err());
+    let other = Options { elevator: Some("no such control".into()), ..Options::default() };
+    assert!(level(&mass, 12.0, &other).is_err());
     // Too slow to lift the weight within the angle-of-attack range: a trim failure, not a panic.
-    assert!(level_flight_modes(&geometry(), &mass, 2.0, &options).is_err());
+    assert!(level(&mass, 2.0, &options).is_err());
 }

@@ -26,6 +26,7 @@ pub use nalgebra::Complex;
 pub mod error;
 pub mod frozen;
 pub mod lateral_hold;
+pub mod level;
 pub mod linearize;
 pub mod longitudinal;
 pub mod lqr;

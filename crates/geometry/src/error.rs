@@ -128,22 +128,6 @@ pub enum GeometryError {
         /// The most built.
         max: usize,
     },
-    /// A mass-property component is not physical.
-    #[error("component {component}: {message}")]
-    MassComponent {
-        /// The component's index.
-        component: usize,
-        /// What is wrong.
-        message: String,
-    },
-    /// A morph parameter index was beyond the parameters given.
-    #[error("morph parameter {index} asked for, but only {len} given")]
-    ParameterIndex {
-        /// The index asked for.
-        index: usize,
-        /// How many parameters were given.
-        len: usize,
-    },
     /// An AVL geometry file could not be read.
     #[error("AVL file, line {line}: {message}")]
     Avl {

@@ -33,6 +33,7 @@ pub mod avl_names;
 pub mod biot_savart;
 pub mod database;
 pub mod error;
+pub mod flight;
 pub mod flow;
 mod kernel;
 pub mod linear;

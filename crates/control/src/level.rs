@@ -1,0 +1,65 @@
+//! Level flight and its modes for any aircraft: the trim at a flight condition, the full linear
+//! model about it on the rigid-body states $(u, v, w, p, q, r, \phi, \theta)$, optionally with an
+//! added (apparent) mass, and every mode named.
+
+use crate::error::{ControlError, Result};
+use crate::linearize::{Scheme, StateSpace};
+use crate::modes::{modes_by_states, Mode};
+use crate::six_dof::{linearize_six_dof, Positions};
+use crate::trim::{trim, Trim, TrimBounds, TrimTarget};
+use morph_dynamics_core::aero::AeroModel;
+use morph_dynamics_core::aircraft::Aircraft;
+use morph_dynamics_core::DynamicsError;
+use nalgebra::{DMatrix, Matrix3, Matrix6};
+
+/// The states of the linear model.
+pub const STATES: [&str; 8] = ["u", "v", "w", "p", "q", "r", "phi", "theta"];
+
+/// A trimmed flight and its modes.
+#[derive(Debug, Clone)]
+pub struct LevelFlight {
+    /// The trim.
+    pub trim: Trim,
+    /// The linear model on [`STATES`], input the elevator.
+    pub state_space: StateSpace,
+    /// Every mode, named by where its eigenvector lives, each complex pair once.
+    pub modes: Vec<Mode>,
+}
+
+/// Trims `aircraft` at `target` within `bounds`, linearises it (central differences) and names its
+/// modes; `added_mass`, a 6 × 6 matrix on (velocity, rates) in body axes about the centre of
+/// gravity, joins the body's mass matrix in the velocity and rate equations.
+pub fn level_flight<A: AeroModel>(
+    aircraft: &Aircraft<A>,
+    target: &TrimTarget,
+    bounds: &TrimBounds,
+    added_mass: Option<&Matrix6<f64>>,
+) -> Result<LevelFlight> {
+    let trim = trim(aircraft, target, bounds)?;
+    let full =
+        linearize_six_dof(aircraft, &trim.state, &trim.controls, target.time, Positions::Dropped, Scheme::Central)?;
+    let mut state_space = full.select(&STATES, &["elevator"])?;
+    if let Some(added) = added_mass {
+        let m = aircraft.body.mass_state(target.time);
+        let cg = m.cg();
+        let inertia = m.inertia - m.mass * (Matrix3::identity() * cg.norm_squared() - cg * cg.transpose());
+        add_mass(&mut state_space, m.mass, &inertia, added)?;
+    }
+    let modes = modes_by_states(&state_space.a, &STATES)?;
+    Ok(LevelFlight { trim, state_space, modes })
+}
+
+/// Replaces the velocity and rate rows of the linear model, $M\dot{\mathbf x} = \dots$, by those of
+/// $(M + M_a)\dot{\mathbf x} = \dots$.
+fn add_mass(model: &mut StateSpace, mass: f64, inertia: &Matrix3<f64>, added: &Matrix6<f64>) -> Result<()> {
+    let mut rigid = Matrix6::<f64>::zeros();
+    rigid.fixed_view_mut::<3, 3>(0, 0).copy_from(&(Matrix3::identity() * mass));
+    rigid.fixed_view_mut::<3, 3>(3, 3).copy_from(inertia);
+    let scale = (rigid + added).try_inverse().ok_or(ControlError::Dynamics(DynamicsError::SingularMassMatrix))? * rigid;
+    let scale = DMatrix::from_fn(6, 6, |i, j| scale[(i, j)]);
+    let rows_a = scale.clone() * model.a.rows(0, 6);
+    let rows_b = scale * model.b.rows(0, 6);
+    model.a.rows_mut(0, 6).copy_from(&rows_a);
+    model.b.rows_mut(0, 6).copy_from(&rows_b);
+    Ok(())
+}

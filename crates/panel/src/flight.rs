@@ -1,0 +1,172 @@
+//! Level flight of an aircraft given by an AVL geometry file and an AVL mass file: the vortex
+//! lattice of the geometry (in AVL's placement, with AVL's core and trailing-leg forces) as the
+//! aerodynamic model of the rigid six-degree-of-freedom aircraft ([`avl_aircraft`]), and the
+//! lifting surfaces' flat-plate apparent mass ([`apparent_mass`]). `morph_control::level` trims it
+//! in level flight, linearises it and names its modes; the `avl_case` example does both.
+//!
+//! The model, and what is and is not AVL's (`MODE` command):
+//! - The loads are the lattice's at each state (quasi-steady: no apparent mass, no wake lag), about
+//!   the mass file's centre of gravity, with the geometry file's `CDp` as drag along the wind; AVL
+//!   takes its derivatives about the same point.
+//! - The flight path is level (γ = 0, θ = α). AVL's level-flight menu sets θ = 0 instead, so that
+//!   its baseline descends at γ = −α; the difference moves the phugoid and the spiral most.
+//! - Thrust along the body x axis balances the drag at the trim and does not change with speed;
+//!   AVL models no thrust and no profile drag in `MODE`.
+//! - Air density and gravity are the mass file's, constant with altitude; the states are
+//!   $(u, v, w, p, q, r, \phi, \theta)$ in body axes, without heading and position (their roots
+//!   are zero).
+//! - Apparent mass: AVL adds the flat-plate apparent mass $\rho\pi c^2/4$ per unit span of each
+//!   strip along its normal, and its apparent inertia, to the rigid body. [`apparent_mass`] gives
+//!   that 6 × 6 matrix; the level-flight analysis adds it to the body's mass matrix in the
+//!   linearised equations (its momentum terms in the rotating frame are left out).
+
+use crate::error::{PanelError, Result};
+use crate::flow::{flip, FlowCondition};
+use crate::vortex_lattice::{VlmOptions, VortexLattice};
+use morph_dynamics_core::aero::{AeroInput, AeroLoads, AeroModel};
+use morph_dynamics_core::aircraft::{Aircraft, InertiaModel, Propulsion};
+use morph_dynamics_core::body::{Body, Motion, Part};
+use morph_dynamics_core::morph::Morphing;
+use morph_dynamics_core::DynamicsError;
+use morph_geometry::{AvlGeometry, AvlMass, Reference};
+use nalgebra::{Matrix3, Matrix6, Vector3};
+
+/// The vortex lattice of an AVL geometry as an aerodynamic model of the flight-dynamics crate:
+/// loads in body axes about the centre of gravity, in SI units.
+#[derive(Debug)]
+pub struct LatticeAero {
+    model: VortexLattice,
+    elevator: String,
+    cdp: f64,
+    density: f64,
+    length_unit: f64,
+    /// Area, chord and span, SI.
+    reference: [f64; 3],
+}
+
+impl LatticeAero {
+    /// The lattice of `geometry` about the centre of gravity of `mass`, trimming with the control
+    /// named `elevator` (or, for `None`, the first whose name contains "elev", any case); the air
+    /// density is the mass file's.
+    pub fn new(geometry: &AvlGeometry, mass: &AvlMass, elevator: Option<&str>) -> Result<Self> {
+        let lattice = geometry.lattice()?;
+        let names = || lattice.controls.iter().map(|c| c.name.as_str());
+        let elevator = match elevator {
+            Some(name) => names().find(|n| *n == name),
+            None => names().find(|n| n.to_lowercase().contains("elev")),
+        }
+        .ok_or_else(|| PanelError::UnknownControl(elevator.unwrap_or("a control named elev…").to_string()))?
+        .to_string();
+        let reference = Reference { point: mass.cg_in_file_units(), ..geometry.reference };
+        let model = VortexLattice::new(lattice, reference, VlmOptions::avl())?;
+        let l = mass.length_unit;
+        Ok(Self {
+            model,
+            elevator,
+            cdp: geometry.cdp,
+            density: mass.density,
+            length_unit: l,
+            reference: [reference.area * l * l, reference.chord * l, reference.span * l],
+        })
+    }
+
+    /// The control it trims with.
+    pub fn elevator(&self) -> &str {
+        &self.elevator
+    }
+
+    /// The lattice.
+    pub fn lattice(&self) -> &VortexLattice {
+        &self.model
+    }
+
+    /// The lift coefficient at a flow state (for reports).
+    pub fn lift_coefficient(&self, input: &AeroInput) -> Result<f64> {
+        Ok(self.model.solve(&self.flow(input))?.total.coefficients.lift)
+    }
+
+    fn flow(&self, input: &AeroInput) -> FlowCondition {
+        // The lattice's lengths are in the file's unit: rates scale so that Ω × r stays the same.
+        let mut flow = FlowCondition { beta: input.beta, ..FlowCondition::new(input.airspeed, input.alpha) };
+        flow.rates = input.rates * self.length_unit;
+        flow.density = self.density;
+        flow.controls.insert(self.elevator.clone(), input.controls.elevator);
+        flow
+    }
+}
+
+impl AeroModel for LatticeAero {
+    fn loads(&self, input: &AeroInput) -> morph_dynamics_core::Result<AeroLoads> {
+        let solution = self.model.solve(&self.flow(input)).map_err(|e| DynamicsError::Aerodynamics(e.to_string()))?;
+        let q = 0.5 * self.density * input.airspeed * input.airspeed;
+        let [area, chord, span] = self.reference;
+        let [cx, cy, cz, cl, cm, cn] = solution.total.body;
+        // Profile drag along the relative wind (body axes: the air comes from ahead).
+        let wind = input.velocity / input.airspeed;
+        let force = Vector3::new(cx, cy, cz) * (q * area) - wind * (q * area * self.cdp);
+        let moment = Vector3::new(cl * span, cm * chord, cn * span) * (q * area);
+        Ok(AeroLoads { force, moment })
+    }
+}
+
+/// The angle-of-attack range, rad, a level-flight trim of an AVL case searches (wider than a
+/// morphing MAV's: AVL cases include slow, high-lift aircraft).
+pub const TRIM_ALPHA: (f64, f64) = (-15.0 * std::f64::consts::PI / 180.0, 25.0 * std::f64::consts::PI / 180.0);
+/// The elevator range, rad, of the same trim.
+pub const TRIM_ELEVATOR: (f64, f64) = (-40.0 * std::f64::consts::PI / 180.0, 40.0 * std::f64::consts::PI / 180.0);
+
+/// The rigid aircraft of `geometry` and `mass` (body axes, origin at the mass file's centre of
+/// gravity) with the lattice as its aerodynamics, trimming with the control named `elevator` (or
+/// the first whose name contains "elev"), and thrust up to its weight along the body axis.
+pub fn avl_aircraft(geometry: &AvlGeometry, mass: &AvlMass, elevator: Option<&str>) -> Result<Aircraft<LatticeAero>> {
+    let aero = LatticeAero::new(geometry, mass, elevator)?;
+    let body = Body::new(vec![Part {
+        name: "aircraft".into(),
+        mass: mass.mass,
+        inertia: flip_tensor(&mass.inertia),
+        motion: Motion::Fixed(Vector3::zeros()),
+    }])?;
+    Ok(Aircraft {
+        body,
+        aero,
+        propulsion: Propulsion { static_thrust: mass.mass * mass.gravity, thrust_per_speed: 0.0 },
+        // A rigid aircraft: no morph parameters.
+        morphing: Morphing::new(&[])?,
+        gravity: mass.gravity,
+        inertia_model: InertiaModel::Plain,
+    })
+}
+
+/// A tensor from AVL's axes (x aft, z up) to body axes (x forward, z down).
+fn flip_tensor(i: &Matrix3<f64>) -> Matrix3<f64> {
+    let t = Matrix3::from_diagonal(&Vector3::new(-1.0, 1.0, -1.0));
+    t * i * t
+}
+
+/// The strips' flat-plate apparent mass and inertia, $\rho\pi c^2/4$ per unit span along each
+/// strip's normal, as a 6 × 6 matrix on (velocity, rates) in body axes about the centre of
+/// gravity of `mass`.
+pub fn apparent_mass(aero: &LatticeAero, mass: &AvlMass) -> Matrix6<f64> {
+    let l = mass.length_unit;
+    let cg = mass.cg_in_file_units();
+    let mut added = Matrix6::<f64>::zeros();
+    let lattice = aero.lattice().lattice();
+    for strip in &lattice.strips {
+        let panels = &lattice.panels[strip.panels.clone()];
+        let (sum_n, sum_r) = panels.iter().fold((Vector3::zeros(), Vector3::zeros()), |(n, r), p| {
+            (n + p.normal * p.area, r + p.control_point * p.area)
+        });
+        let area: f64 = panels.iter().map(|p| p.area).sum();
+        if !(area > 0.0 && sum_n.norm() > 0.0) {
+            continue;
+        }
+        let (chord, width) = (strip.chord * l, strip.width * l);
+        let m = mass.density * std::f64::consts::PI * chord * chord / 4.0 * width;
+        let n = flip(sum_n.normalize());
+        let r = flip((sum_r / area - cg) * l);
+        let arm = r.cross(&n);
+        let g = nalgebra::Vector6::new(n.x, n.y, n.z, arm.x, arm.y, arm.z);
+        added += g * g.transpose() * m;
+    }
+    added
+}
