@@ -5,10 +5,10 @@
 //!
 //! | module | crate | what it holds |
 //! |---|---|---|
-//! | [`geometry`] | `morph-geometry` | NACA sections, morphing wings, lattices and closed meshes, mass properties, AVL/VTK files |
-//! | [`panel`] | `morph-panel` | vortex-lattice and source–doublet solvers, loads, stability derivatives |
-//! | [`dynamics`] | `morph-dynamics-core` | 6-DOF with moving parts and time-varying inertia, reduced models, integrators |
-//! | [`control`] | `morph-control` | trim, linearisation, modes, pole placement, the altitude-hold SAS |
+//! | [`geometry`] | `morph-geometry` | NACA sections, morphing wings, aircraft definitions (JSON files with `files`), lattices and closed meshes, AVL/VTK files |
+//! | [`panel`] | `morph-panel` | vortex-lattice, source–doublet and unsteady solvers, loads, stability derivatives, databases of aircraft definitions, the AVL flight model |
+//! | [`dynamics`] | `morph-dynamics-core` | 6-DOF with moving parts and time-varying inertia, N-parameter morph states and tables, flight from a definition, reduced models, integrators |
+//! | [`control`] | `morph-control` | trim, linearisation, modes, level-flight analysis, pole placement and LQR, the SAS designs |
 //!
 //! ```
 //! # #[cfg(feature = "geometry")] {
