@@ -12,7 +12,7 @@ use morph_dynamics::dynamics::coefficient::{Coefficient, Load, Variable};
 use morph_dynamics::dynamics::definition;
 use morph_dynamics::dynamics::morph::{MorphState, Morphing};
 use morph_dynamics::dynamics::table::{Axis, Bounds, CoefficientTables, Grid};
-use morph_dynamics::geometry::definition::AircraftDefinition;
+use morph_dynamics::geometry::definition::{AircraftDefinition, ControlDefinition};
 use morph_dynamics::geometry::{GeometryError, Lattice};
 use morph_dynamics::panel::database::{self, DatabaseOptions};
 use morph_dynamics::panel::{FlowCondition, VlmOptions, VortexLattice};
@@ -133,6 +133,28 @@ fn the_defined_aircraft_trims_and_has_its_modes() {
     }
     // Sweeping moves the battery aft: the centre of gravity at 0.2 rad is behind the default one.
     assert!(definition::cg_offset(&def, &state).unwrap().x < -0.05);
+}
+
+/// A control that is no flight channel (a flap) is tabulated and left out of the flight model, and
+/// a surface cut at four control ends still panels with few strips.
+#[test]
+fn any_set_of_controls_panels_and_flies() {
+    let mut def = glider();
+    let flap =
+        ControlDefinition { name: "flap".into(), from: 0.1, to: 0.5, hinge: 0.7, gain: 1.0, duplicate_sign: 1.0 };
+    def.surfaces[0].controls.push(flap);
+    def.surfaces[0].lattice.spanwise = 6;
+    def.validate().unwrap();
+    assert_eq!(def.controls(), ["aileron", "flap", "elevator", "rudder"]);
+    let tables = database::build(&def, &coarse(&def), &DatabaseOptions::default(), &|_, _| {}).unwrap();
+    let flap_lift = tables.key("CL_delta_flap").unwrap();
+    let state = definition::morph_state(&def, &[]).unwrap();
+    assert!(tables.at(&flap_lift, &state, Bounds::Error).unwrap() > 0.5, "a trailing-edge flap adds lift");
+    let aero = TableAero::new(tables, [1.0; 3], &[]).unwrap();
+    let aircraft = definition::aircraft(&def, Morphing::fixed(state).unwrap(), aero).unwrap();
+    let target =
+        TrimTarget { airspeed: def.cruise.speed, altitude: def.cruise.altitude, flight_path_angle: 0.0, time: 0.0 };
+    assert!(trim(&aircraft, &target, &TrimBounds::default()).is_ok());
 }
 
 proptest! {

@@ -194,7 +194,8 @@ impl LateralDerivatives {
 /// Each coefficient comes from its table when there is one, else from the constants given, else it
 /// is zero; $C_{L\alpha}$ and $C_{m\alpha}$ must be given one way or the other. The reference area,
 /// chord and span come from the `S_ref`, `c_ref`, `b_ref` tables or the constant reference. Table
-/// control derivatives are matched to the surface channels ([`CHANNELS`]) by name.
+/// control derivatives are matched to the surface channels ([`CHANNELS`]) by name; those of other
+/// controls are left out of the flight model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TableAero {
     tables: CoefficientTables,
@@ -258,11 +259,9 @@ impl TableAero {
             let Coefficient::Load { load, per } = *key else { continue };
             let per = match per {
                 Variable::Control(k) => {
+                    // A control that is no surface channel (a flap, say) is tabulated but not flown.
                     let name = &tables.controls()[k];
-                    let channel =
-                        CHANNELS.iter().position(|c| c == name).ok_or_else(|| DynamicsError::MissingTable {
-                            name: format!("surface channel {name:?} of {}", tables.name(key)),
-                        })?;
+                    let Some(channel) = CHANNELS.iter().position(|c| c == name) else { continue };
                     Variable::Control(channel)
                 }
                 other => other,

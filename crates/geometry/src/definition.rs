@@ -308,6 +308,37 @@ impl SurfaceDefinition {
         }
     }
 
+    /// `wing` with `chordwise` cosine-spaced panels and `spanwise` strips per half: cosine spaced
+    /// over the half for a plain panel; for one cut at control ends, shared among its segments in
+    /// proportion to their spans (at least one each), cosine spaced within each.
+    pub fn panelled(wing: Wing, chordwise: usize, spanwise: usize) -> LiftingSurface {
+        let sections = wing.sections();
+        if sections.len() <= 2 {
+            return LiftingSurface::new(wing, chordwise, spanwise, Spacing::Cosine);
+        }
+        let lengths: Vec<f64> = sections.windows(2).map(|w| crate::wing::spanwise_distance(&w[0], &w[1])).collect();
+        let total: f64 = lengths.iter().sum();
+        let strips = spanwise.max(lengths.len());
+        // Largest remainders, after one strip for every segment.
+        let spare = (strips - lengths.len()) as f64;
+        let shares: Vec<f64> = lengths.iter().map(|l| spare * l / total).collect();
+        let mut counts: Vec<usize> = shares.iter().map(|s| 1 + s.floor() as usize).collect();
+        let mut order: Vec<usize> = (0..counts.len()).collect();
+        order.sort_by(|&a, &b| (shares[b] - shares[b].floor()).total_cmp(&(shares[a] - shares[a].floor())));
+        let mut left = strips - counts.iter().sum::<usize>();
+        for k in order {
+            if left == 0 {
+                break;
+            }
+            counts[k] += 1;
+            left -= 1;
+        }
+        let mut surface = LiftingSurface::new(wing, chordwise, spanwise, Spacing::Cosine);
+        surface.spanwise =
+            crate::surface::Spanwise::PerSegment(counts.into_iter().map(|n| (n, Spacing::Cosine)).collect());
+        surface
+    }
+
     /// The wing at the parameter values `p`, sections at the control surfaces' ends.
     pub fn build(&self, names: &[String], p: &[f64]) -> Result<Wing> {
         let mut shape = self.shape.at(names, p);
@@ -682,10 +713,7 @@ impl AircraftDefinition {
         let surfaces = self
             .surfaces
             .iter()
-            .map(|s| {
-                let wing = s.build(&names, p)?;
-                Ok(LiftingSurface::new(wing, s.lattice.chordwise, s.lattice.spanwise, Spacing::Cosine))
-            })
+            .map(|s| Ok(SurfaceDefinition::panelled(s.build(&names, p)?, s.lattice.chordwise, s.lattice.spanwise)))
             .collect::<Result<Vec<_>>>()?;
         let reference = match &self.reference {
             ReferenceDefinition::Fixed { area, chord, span } => {

@@ -122,7 +122,7 @@ pub fn coefficients(definition: &AircraftDefinition, p: &[f64], options: &Databa
                 .zip(&geometry.surfaces)
                 .map(|(s, g)| {
                     let (c, n) = (s.lattice.chordwise * chordwise, s.lattice.spanwise * spanwise);
-                    morph_geometry::LiftingSurface::new(g.wing.clone(), c, n, morph_geometry::Spacing::Cosine)
+                    morph_geometry::definition::SurfaceDefinition::panelled(g.wing.clone(), c, n)
                 })
                 .collect();
             let mesh = SurfaceMesh::closed(&refined, options.wake_spans * geometry.reference.span)?;
