@@ -362,7 +362,7 @@ impl TableAero {
 }
 
 /// The six coefficients from every coefficient `d`: each load's sum over the variables in order.
-#[inline]
+#[inline(always)]
 fn coefficients_of(i: &AeroInput, d: &Dense) -> [f64; 6] {
     let (chord, span) = (d[1], d[2]);
     let q_hat = i.rates.y * chord / (2.0 * i.airspeed);

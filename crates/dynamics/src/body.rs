@@ -352,6 +352,7 @@ impl Body {
     }
 
     /// [`Self::mass_state`] through the memo.
+    #[inline]
     fn remembered_mass_state(&self, memo: &mut MemoEntries, t: f64) -> MassState {
         if let Some((_, m)) = memo.recent.iter().flatten().find(|(time, _)| time.to_bits() == t.to_bits()) {
             return *m;
