@@ -56,17 +56,6 @@ fn thesis_grid() -> Result<morph_dynamics::dynamics::table::Grid> {
     Ok(database::grid(&AircraftDefinition::thesis_mav())?)
 }
 
-/// The coefficients of the thesis's Tables 2.2–2.9 (the elevator is control 0 of both tables).
-const THESIS_COEFFICIENTS: [Coefficient; 8] = [
-    Coefficient::of(Load::Lift, Variable::Constant),
-    Coefficient::of(Load::Lift, Variable::Alpha),
-    Coefficient::of(Load::Lift, Variable::PitchRate),
-    Coefficient::of(Load::Lift, Variable::Control(0)),
-    Coefficient::of(Load::Drag, Variable::Alpha),
-    Coefficient::of(Load::Pitch, Variable::Alpha),
-    Coefficient::of(Load::Pitch, Variable::PitchRate),
-    Coefficient::of(Load::Pitch, Variable::Control(0)),
-];
 const DURATIONS: [f64; 5] = [2.0, 4.0, 9.0, 18.0, 36.0];
 const MORPH_START: f64 = 11.0;
 const RUN_TIME: f64 = 200.0;
@@ -817,7 +806,8 @@ fn write_comparison(out: &Path, ours: &CoefficientTables, surfaces: &Coefficient
     let mut csv = String::from("coefficient,sweep_deg,span_pct,ours,surfaces,difference_pct\n");
     let [sweeps, spans] = surfaces.axes() else { return Err("the SURFACES tables have two axes".into()) };
     let (sweeps, spans) = (sweeps.values(), spans.values());
-    for key in &THESIS_COEFFICIENTS {
+    // The thesis's Tables 2.2–2.9: the flown tables the SURFACES set has.
+    for key in morph_dynamics::dynamics::mav::TABLES.iter().filter(|k| surfaces.has(k)) {
         let name = &surfaces.name(key);
         for (i, sweep) in sweeps.iter().enumerate() {
             for (j, span) in spans.iter().enumerate() {

@@ -246,13 +246,11 @@ impl TableAero {
     }
 
     fn layout(tables: &CoefficientTables, reference: [f64; 3], constants: &[(Coefficient, f64)]) -> Result<Packed> {
-        let mut columns: Vec<Coefficient> = Vec::new();
-        let mut slots = Vec::new();
-        let mut given = [false; DENSE];
+        // The table behind each dense slot, if one is.
+        let mut keys: [Option<Coefficient>; DENSE] = [None; DENSE];
         for (k, key) in REFERENCES.iter().enumerate() {
             if tables.has(key) {
-                columns.push(*key);
-                slots.push(k);
+                keys[k] = Some(*key);
             }
         }
         for key in tables.keys() {
@@ -267,15 +265,13 @@ impl TableAero {
                 other => other,
             };
             let at = dense(load, slot(per));
-            if given[at] {
+            if keys[at].replace(*key).is_some() {
                 return Err(DynamicsError::MissingTable {
                     name: format!("one table per channel ({})", tables.name(key)),
                 });
             }
-            given[at] = true;
-            columns.push(*key);
-            slots.push(at);
         }
+        // The constants where no table gives a slot.
         let mut base = [0.0; DENSE];
         base[..3].copy_from_slice(&reference);
         for (key, value) in constants {
@@ -284,23 +280,17 @@ impl TableAero {
                 return Err(DynamicsError::MissingTable { name: format!("surface channel of {key}") });
             }
             let at = dense(load, slot(per));
-            if !given[at] {
+            if keys[at].is_none() {
                 base[at] = crate::error::finite("table-model constant", *value)?;
-                given[at] = *value != 0.0;
             }
         }
         for load in [Load::Lift, Load::Pitch] {
-            if !given[dense(load, slot(Variable::Alpha))] {
+            let at = dense(load, slot(Variable::Alpha));
+            if keys[at].is_none() && base[at] == 0.0 {
                 return Err(DynamicsError::MissingTable { name: Coefficient::of(load, Variable::Alpha).to_string() });
             }
         }
-        let mut nodes: Vec<f64> = (0..tables.node_count()).flat_map(|_| base).collect();
-        for (key, &at) in columns.iter().zip(&slots) {
-            for (n, v) in tables.values(key).into_iter().flatten().enumerate() {
-                nodes[n * DENSE + at] = *v;
-            }
-        }
-        Packed::new(DENSE, nodes)
+        Ok(tables.pack(&keys, &base))
     }
 
     /// The same with other tables.

@@ -249,42 +249,10 @@ pub struct Packed {
 }
 
 impl Packed {
-    /// Values stored node by node, `width` per node (the last node may not be partial).
-    pub fn new(width: usize, nodes: Vec<f64>) -> Result<Self> {
-        if width == 0 || !nodes.len().is_multiple_of(width) {
-            return Err(DynamicsError::TableValues {
-                name: "packed nodes".into(),
-                expected: nodes.len().div_ceil(width.max(1)) * width,
-                found: nodes.len(),
-                non_finite: 0,
-            });
-        }
-        Ok(Self { width, nodes })
-    }
-
     /// The number of values per node.
     #[inline]
     pub fn width(&self) -> usize {
         self.width
-    }
-
-    /// The packed values interpolated in `cell` (a cell of the tables they were packed from) into
-    /// the first [`Self::width`] elements of `out`, which must hold that many.
-    #[inline]
-    pub fn at_into(&self, cell: &Cell, out: &mut [f64]) {
-        let out = &mut out[..self.width];
-        let mut corners = cell.corners();
-        // The first corner sets the sum (as adding to zero would), the others add to it.
-        if let Some((node, w)) = corners.next() {
-            for (o, v) in out.iter_mut().zip(&self.nodes[node * self.width..]) {
-                *o = w * v;
-            }
-        }
-        for (node, w) in corners {
-            for (o, v) in out.iter_mut().zip(&self.nodes[node * self.width..]) {
-                *o += w * v;
-            }
-        }
     }
 
     /// The values of node `n` (of the grid they were packed on), for packs of exactly `N` values.
@@ -429,9 +397,9 @@ impl CoefficientTables {
     }
 
     /// The tables `keys` packed node by node, the constant `defaults[k]` standing in at every node
-    /// where there is no table of `keys[k]`.
-    pub fn pack(&self, keys: &[Coefficient], defaults: &[f64]) -> Packed {
-        let columns: Vec<Option<usize>> = keys.iter().map(|key| self.index(key)).collect();
+    /// where `keys[k]` is `None` or names no table.
+    pub fn pack(&self, keys: &[Option<Coefficient>], defaults: &[f64]) -> Packed {
+        let columns: Vec<Option<usize>> = keys.iter().map(|key| key.and_then(|key| self.index(&key))).collect();
         let nodes = (0..self.node_count())
             .flat_map(|node| columns.iter().zip(defaults).map(move |(c, d)| c.map_or(*d, |c| self.data[c][node])))
             .collect();
@@ -658,7 +626,7 @@ mod tests {
     fn packed_tables_match_each_table_and_default_the_absent() {
         let t = CoefficientTables::thesis();
         let absent = Coefficient::of(Load::Yaw, Variable::Beta);
-        let packed = t.pack(&[CL_ALPHA, absent, CM_Q], &[0.0, 0.25, 0.0]);
+        let packed = t.pack(&[Some(CL_ALPHA), Some(absent), Some(CM_Q)], &[0.0, 0.25, 0.0]);
         let m = two(12f64.to_radians(), 0.37);
         let values: [f64; 3] = packed.at(&t.cell(&m, Bounds::Error).unwrap());
         assert_relative_eq!(values[0], t.at(&CL_ALPHA, &m, Bounds::Error).unwrap(), epsilon = 1e-15);
