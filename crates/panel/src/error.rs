@@ -70,6 +70,9 @@ pub enum PanelError {
     /// A surface grid of the unsteady lattice is malformed, or a motion changed its layout.
     #[error("surface grid: {0}")]
     Grid(&'static str),
+    /// A surface motion does not fit its lattice (another panel layout, or a bad interval).
+    #[error("surface motion: {0}")]
+    Motion(&'static str),
     /// A result came out non-finite.
     #[error("the solution is not finite ({0})")]
     NonFinite(&'static str),

@@ -33,6 +33,7 @@ use crate::flow::{flip, stability_to_body, FlowCondition};
 use crate::kernel::{self, Scratch, Wide, LANES};
 use crate::linear::{check_memory, DenseLu, DEFAULT_MEMORY_LIMIT};
 use crate::loads::{trefftz_drag, trefftz_plane, Coefficients, Frame, Loads, StabilityDerivatives, TrefftzStrip};
+use crate::surface_motion::SurfaceMotion;
 use faer::Mat;
 use morph_geometry::{Lattice, Reference};
 use nalgebra::Vector3;
@@ -63,6 +64,11 @@ pub struct VlmOptions {
     pub leg_forces: bool,
     /// The most memory the dense matrices may take, bytes (the machine's memory caps it).
     pub memory_limit: u64,
+    /// Keep the velocity every horseshoe induces at every force point (three more n × n matrices,
+    /// half that on a symmetric lattice), so that each solve's forces take a matrix product
+    /// instead of a pass of the Biot–Savart kernel: for a model solved at many flows (in a
+    /// simulation's loop), about five times faster a solve.
+    pub store_force_influence: bool,
 }
 
 impl Default for VlmOptions {
@@ -73,6 +79,7 @@ impl Default for VlmOptions {
             use_symmetry: true,
             leg_forces: true,
             memory_limit: DEFAULT_MEMORY_LIMIT,
+            store_force_influence: false,
         }
     }
 }
@@ -96,6 +103,11 @@ impl VlmOptions {
     /// These options with another memory limit, bytes.
     pub fn with_memory_limit(self, memory_limit: u64) -> Self {
         Self { memory_limit, ..self }
+    }
+
+    /// These options keeping the force points' influence ([`VlmOptions::store_force_influence`]).
+    pub fn with_stored_force_influence(self, store_force_influence: bool) -> Self {
+        Self { store_force_influence, ..self }
     }
 
     /// These options with another core.
@@ -262,6 +274,9 @@ pub struct VortexLattice {
     horseshoes: Horseshoes,
     system: System,
     leg_forces: bool,
+    /// The velocity of every horseshoe at each force point of [`VortexLattice::force_targets`]
+    /// (x, y and z parts: targets × horseshoes), when the options keep it.
+    force_influence: Option<[Mat<f64>; 3]>,
 }
 
 /// The solution for one flow condition.
@@ -315,7 +330,7 @@ impl VortexLattice {
             return Err(PanelError::Reference { name: "point", value: f64::NAN });
         }
         // The influence matrix and its factorisation (the split needs no more).
-        check_memory(lattice.len(), 2.0, options.memory_limit)?;
+        check_memory(lattice.len(), if options.store_force_influence { 5.0 } else { 2.0 }, options.memory_limit)?;
         let strips = lattice
             .strips
             .iter()
@@ -353,7 +368,12 @@ impl VortexLattice {
         };
         let horseshoes = Horseshoes { strips, trefftz_core };
         let system = horseshoes.factorise(&lattice, tolerance(&reference), options.use_symmetry)?;
-        Ok(Self { lattice, reference, horseshoes, system, leg_forces: options.leg_forces })
+        let mut model =
+            Self { lattice, reference, horseshoes, system, leg_forces: options.leg_forces, force_influence: None };
+        if options.store_force_influence {
+            model.force_influence = Some(model.force_influence());
+        }
+        Ok(model)
     }
 
     /// The lattice.
@@ -433,16 +453,40 @@ impl VortexLattice {
 
     /// Solves for one flow condition.
     pub fn solve(&self, flow: &FlowCondition) -> Result<VlmSolution> {
-        Ok(self.solve_with(flow, &[])?.0)
+        Ok(self.solve_with(flow, &[], None)?.0)
+    }
+
+    /// Solves for one flow condition while the surfaces move in the body frame (a morph): the
+    /// tangency condition and the forces see the air relative to each moving point,
+    /// $\mathbf V_\text{onset} - \mathbf v_\text{surface}$. The motion must be of this lattice's panels.
+    pub fn solve_moving(&self, flow: &FlowCondition, motion: &SurfaceMotion) -> Result<VlmSolution> {
+        Ok(self.solve_with(flow, &[], Some(motion))?.0)
     }
 
     /// Solves for one flow condition and the stability and control derivatives about it.
     pub fn derivatives(&self, flow: &FlowCondition) -> Result<(VlmSolution, StabilityDerivatives)> {
+        self.derivatives_with(flow, None)
+    }
+
+    /// [`VortexLattice::derivatives`] while the surfaces move ([`VortexLattice::solve_moving`]).
+    pub fn derivatives_moving(
+        &self,
+        flow: &FlowCondition,
+        motion: &SurfaceMotion,
+    ) -> Result<(VlmSolution, StabilityDerivatives)> {
+        self.derivatives_with(flow, Some(motion))
+    }
+
+    fn derivatives_with(
+        &self,
+        flow: &FlowCondition,
+        motion: Option<&SurfaceMotion>,
+    ) -> Result<(VlmSolution, StabilityDerivatives)> {
         let controls: Vec<Variable> = (0..self.lattice.controls.len()).map(Variable::Control).collect();
         let mut variables =
             vec![Variable::Alpha, Variable::Beta, Variable::Rate(0), Variable::Rate(1), Variable::Rate(2)];
         variables.extend(controls);
-        let (solution, d, control_trefftz_drag) = self.solve_with(flow, &variables)?;
+        let (solution, d, control_trefftz_drag) = self.solve_with(flow, &variables, motion)?;
         let (v, r) = (flow.airspeed, &self.reference);
         let per_rate = |c: Coefficients, length: f64| c.scaled(2.0 * v / length);
         let alpha = d[0];
@@ -467,12 +511,22 @@ impl VortexLattice {
         &self,
         flow: &FlowCondition,
         variables: &[Variable],
+        motion: Option<&SurfaceMotion>,
     ) -> Result<(VlmSolution, Vec<Coefficients>, Vec<f64>)> {
         flow.validate()?;
         let normals = self.deflected_normals(flow)?;
         let panels = &self.lattice.panels;
         let reference = self.reference.point;
         let n = self.len();
+        if motion.is_some_and(|m| m.len() != n) {
+            return Err(PanelError::Motion("the motion is of another lattice"));
+        }
+        // The air relative to a point moving with the surface at `velocity` (the onset flow's parts
+        // taken once: it is evaluated at every point of every leg).
+        let (freestream, rotation) = (flow.freestream(), flow.rotation());
+        let relative =
+            |point: &Vector3<f64>, velocity: Vector3<f64>| freestream - rotation.cross(&(point - reference)) - velocity;
+        let at = |f: fn(&SurfaceMotion, usize) -> Vector3<f64>, i: usize| motion.map_or(Vector3::zeros(), |m| f(m, i));
         let k = 1 + variables.len();
         // Rate of the onset flow at a point with respect to each variable.
         // The variables' constant parts, computed once: the freestream's turn with α and β, and the
@@ -493,15 +547,16 @@ impl VortexLattice {
         };
         let rhs = Mat::from_fn(n, k, |j, c| {
             let p = &panels[j].control_point;
+            let onset = relative(p, at(SurfaceMotion::control, j));
             if c == 0 {
-                return -flow.onset(p, &reference).dot(&normals[j]);
+                return -onset.dot(&normals[j]);
             }
             match variables[c - 1] {
                 Variable::Control(g) => self.lattice.controls[g]
                     .panels
                     .iter()
                     .filter(|cp| cp.panel == j)
-                    .map(|cp| -flow.onset(p, &reference).dot(&(cp.gain * cp.axis.normalize().cross(&normals[j]))))
+                    .map(|cp| -onset.dot(&(cp.gain * cp.axis.normalize().cross(&normals[j]))))
                     .sum(),
                 v => -onset_rate(v, p).dot(&normals[j]),
             }
@@ -518,8 +573,8 @@ impl VortexLattice {
             .map(|i| {
                 let p = &panels[i];
                 let (mid, l) = (p.force_point, p.bound[1] - p.bound[0]);
-                let v0 = flow.onset(&mid, &reference) + induced[i][0];
-                let legs = if self.leg_forces { self.leg_pieces(i) } else { Vec::new() };
+                let v0 = relative(&mid, at(SurfaceMotion::force, i)) + induced[i][0];
+                let legs = if self.leg_forces { self.leg_pieces(i, motion) } else { Vec::new() };
                 let mut out = Vec::with_capacity(k);
                 for c in 0..k {
                     let (mut f, mut m) = (Vector3::zeros(), Vector3::zeros());
@@ -529,15 +584,15 @@ impl VortexLattice {
                     };
                     if c == 0 {
                         add(&mid, rho * gamma[(i, 0)] * v0.cross(&l));
-                        for (point, piece) in &legs {
-                            add(point, rho * gamma[(i, 0)] * flow.onset(point, &reference).cross(piece));
+                        for (point, piece, velocity) in &legs {
+                            add(point, rho * gamma[(i, 0)] * relative(point, *velocity).cross(piece));
                         }
                     } else {
                         let variable = variables[c - 1];
                         let dv = onset_rate(variable, &mid) + induced[i][c];
                         add(&mid, rho * (gamma[(i, c)] * v0.cross(&l) + gamma[(i, 0)] * dv.cross(&l)));
-                        for (point, piece) in &legs {
-                            let (v, dv) = (flow.onset(point, &reference), onset_rate(variable, point));
+                        for (point, piece, velocity) in &legs {
+                            let (v, dv) = (relative(point, *velocity), onset_rate(variable, point));
                             add(point, rho * (gamma[(i, c)] * v.cross(piece) + gamma[(i, 0)] * dv.cross(piece)));
                         }
                     }
@@ -606,15 +661,22 @@ impl VortexLattice {
     }
 
     /// The parts of horseshoe `i`'s trailing legs that lie on the surface, from its bound segment to
-    /// the trailing edge, as (middle, vector along the circulation's sense).
-    fn leg_pieces(&self, i: usize) -> Vec<(Vector3<f64>, Vector3<f64>)> {
+    /// the trailing edge, as (middle, vector along the circulation's sense, the middle's velocity
+    /// in a motion).
+    fn leg_pieces(&self, i: usize, motion: Option<&SurfaceMotion>) -> Vec<LegPiece> {
         let strip = &self.horseshoes.strips[self.lattice.panels[i].strip];
         let (row, n) = (i - strip.first, strip.left.len() - 1);
+        // The velocities of the strip's edge points, in the order of `strip.left` and `strip.right`.
+        let edge = |m: usize, side: usize| match motion {
+            None => Vector3::zeros(),
+            Some(motion) if m < n => motion.bound(strip.first + m)[side],
+            Some(motion) => motion.trailing(strip.first + n - 1)[side],
+        };
         let mut pieces = Vec::with_capacity(2 * (n - row));
         for m in row..n {
             let (l0, l1, r0, r1) = (strip.left[m], strip.left[m + 1], strip.right[m], strip.right[m + 1]);
-            pieces.push((0.5 * (l0 + l1), l0 - l1));
-            pieces.push((0.5 * (r0 + r1), r1 - r0));
+            pieces.push((0.5 * (l0 + l1), l0 - l1, 0.5 * (edge(m, 0) + edge(m + 1, 0))));
+            pieces.push((0.5 * (r0 + r1), r1 - r0, 0.5 * (edge(m, 1) + edge(m + 1, 1))));
         }
         pieces
     }
@@ -626,14 +688,8 @@ impl VortexLattice {
     fn induced_at_force_points(&self, gamma: &Mat<f64>) -> Vec<Velocities> {
         let (n, k) = (self.len(), gamma.ncols());
         let panels = &self.lattice.panels;
-        let mirror = match &self.system {
-            System::Mirror(m) => Some(m.as_ref()),
-            System::Full(_) => None,
-        };
-        let targets: Vec<usize> = match mirror {
-            Some(m) => m.right.iter().chain(&m.plane).copied().collect(),
-            None => (0..n).collect(),
-        };
+        let mirror = self.mirror();
+        let targets = self.force_targets();
         // Each horseshoe's strengths in every column, then (for a mirrored lattice) γ'ᵢ for the
         // images: the partner's strength, negated for a panel in the plane. Row-major, so the
         // accumulation below reads them contiguously.
@@ -648,6 +704,24 @@ impl VortexLattice {
             }
         }
         let reflect = |v: Vector3<f64>| Vector3::new(v.x, -v.y, v.z);
+        let image_of = |j: usize, sums: &[Vector3<f64>]| {
+            mirror.filter(|m| m.image[j] != j).map(|_| sums.iter().map(|v| reflect(*v)).collect())
+        };
+        if let Some(stored) = &self.force_influence {
+            // The sums are the stored influence times the strengths: three matrix products.
+            let strengths = Mat::from_fn(n, width, |i, c| weights[i * width + c]);
+            let [x, y, z] = stored.each_ref().map(|w| w * &strengths);
+            let evaluated = targets
+                .iter()
+                .enumerate()
+                .map(|(a, &j)| {
+                    let sums: Velocities = (0..width).map(|c| Vector3::new(x[(a, c)], y[(a, c)], z[(a, c)])).collect();
+                    let (direct, image) = sums.split_at(k);
+                    (j, direct.to_vec(), image_of(j, image))
+                })
+                .collect();
+            return Self::by_panel(n, mirror, evaluated);
+        }
         let chunks: Vec<&[usize]> = targets.chunks(LANES).collect();
         let evaluated: Vec<Vec<(usize, Velocities, Option<Velocities>)>> = chunks
             .par_iter()
@@ -672,22 +746,73 @@ impl VortexLattice {
                     .enumerate()
                     .map(|(lane, &j)| {
                         let d = direct.iter().map(|w| w.lane(lane)).collect();
-                        let img = mirror
-                            .filter(|m| m.image[j] != j)
-                            .map(|_| image.iter().map(|w| reflect(w.lane(lane))).collect());
-                        (j, d, img)
+                        let img: Velocities = image.iter().map(|w| w.lane(lane)).collect();
+                        (j, d, image_of(j, &img))
                     })
                     .collect()
             })
             .collect();
+        Self::by_panel(n, mirror, evaluated.into_iter().flatten().collect())
+    }
+
+    /// The induced velocities of the evaluated targets, and of their images, by panel.
+    fn by_panel(
+        n: usize,
+        mirror: Option<&MirrorSystem>,
+        evaluated: Vec<(usize, Velocities, Option<Velocities>)>,
+    ) -> Vec<Velocities> {
         let mut out = vec![Vec::new(); n];
-        for (j, direct, image) in evaluated.into_iter().flatten() {
+        for (j, direct, image) in evaluated {
             out[j] = direct;
             if let (Some(m), Some(image)) = (mirror, image) {
                 out[m.image[j]] = image;
             }
         }
         out
+    }
+
+    /// The symmetric split, if the system uses it.
+    fn mirror(&self) -> Option<&MirrorSystem> {
+        match &self.system {
+            System::Mirror(m) => Some(m.as_ref()),
+            System::Full(_) => None,
+        }
+    }
+
+    /// The panels whose force points are evaluated: all, or on a symmetric lattice the right half
+    /// and the plane (the rest are their images).
+    fn force_targets(&self) -> Vec<usize> {
+        match self.mirror() {
+            Some(m) => m.right.iter().chain(&m.plane).copied().collect(),
+            None => (0..self.len()).collect(),
+        }
+    }
+
+    /// The velocity of every horseshoe (unit strength) at each of [`VortexLattice::force_targets`]'s
+    /// force points: its x, y and z parts, targets × horseshoes.
+    fn force_influence(&self) -> [Mat<f64>; 3] {
+        let (n, panels) = (self.len(), &self.lattice.panels);
+        let targets = self.force_targets();
+        let rows: Vec<Vec<Vector3<f64>>> = targets
+            .par_chunks(LANES)
+            .map_init(Scratch::default, |scratch, chunk| {
+                let mids: Vec<Vector3<f64>> = chunk.iter().map(|&j| panels[j].force_point).collect();
+                let components: Vec<usize> = chunk.iter().map(|&j| component_of(&self.lattice, j)).collect();
+                let (wide, lanes) = (Wide::gather(&mids), gather_components(&components));
+                let mut block = vec![Vector3::zeros(); chunk.len() * n];
+                for s in &self.horseshoes.strips {
+                    self.horseshoes.strip_wide(s, &wide, &lanes, scratch, None);
+                    for (row, v) in scratch.out.iter().enumerate() {
+                        for lane in 0..chunk.len() {
+                            block[lane * n + s.first + row] = v.lane(lane);
+                        }
+                    }
+                }
+                block
+            })
+            .collect();
+        let rows = rows.concat();
+        std::array::from_fn(|axis| Mat::from_fn(targets.len(), n, |a, i| rows[a * n + i][axis]))
     }
 
     fn strip_loads(&self, forces: &[Vector3<f64>], flow: &FlowCondition) -> Vec<StripLoad> {
@@ -755,6 +880,9 @@ fn component_of(lattice: &Lattice, j: usize) -> usize {
 fn gather_components(components: &[usize]) -> [usize; LANES] {
     std::array::from_fn(|i| components[i.min(components.len() - 1)])
 }
+
+/// A piece of a trailing leg on the surface: its middle, its vector and its middle's velocity.
+type LegPiece = (Vector3<f64>, Vector3<f64>, Vector3<f64>);
 
 /// Induced velocities, one per right-hand side.
 type Velocities = Vec<Vector3<f64>>;

@@ -1,0 +1,394 @@
+//! The vortex lattice inside the simulation: an aerodynamic model of the flight-dynamics crate that
+//! solves the lattice of an aircraft definition's current shape while it flies, with the velocity of
+//! the moving surfaces in the tangency condition and the forces.
+//!
+//! Table models read coefficients made at frozen shapes, so a morph reaches the flight only through
+//! the shape's values. [`LatticeInTheLoop`] builds the lattice of the shape the morph schedules give
+//! (at every evaluation, or at a fixed aerodynamic rate, [`Refresh`]) and the velocity of each of its
+//! points from the schedules' rates ([`SurfaceMotion`]): a wing sweeping back moves its panels
+//! through the air. Between updates the held shape is solved at each evaluation's flow, or its
+//! loads are held or extended to the current flow by its derivatives ([`Between`]).
+//!
+//! What it is and is not:
+//! - Quasi-steady: the lattice of each instant with that instant's surface velocities, no shed
+//!   wake and no $\partial\Gamma/\partial t$ term (the unsteady lattice, [`crate::unsteady`], has
+//!   both). At the thesis's morph rates the reduced frequency of the shape change is below 0.01.
+//! - The same lattice, centre of gravity, profile drag and reference quantities as a database of
+//!   the same definition ([`crate::database::coefficients`]): at a node shape, without motion,
+//!   its loads are the lattice's own where the table's are their linearisation.
+//! - The definition's constant `coefficients` (for table models without a table of them) are not
+//!   used: the lattice gives every load.
+//!
+//! ```
+//! use morph_dynamics_core::aero::{AeroInput, AeroModel, Controls};
+//! use morph_dynamics_core::morph::Morphing;
+//! use morph_dynamics_core::schedule::Schedule;
+//! use morph_geometry::definition::AircraftDefinition;
+//! use morph_panel::in_the_loop::{LatticeInTheLoop, LoopOptions};
+//! use nalgebra::Vector3;
+//!
+//! let file = AircraftDefinition::thesis_mav();
+//! // Sweep back 30° over 2 s from t = 1 s; no span change.
+//! let morphing = Morphing::from([
+//!     Schedule::ramp(0.0, 30f64.to_radians(), 1.0, 3.0)?,
+//!     Schedule::constant(0.0)?,
+//! ]);
+//! let aero = LatticeInTheLoop::new(&file, morphing, LoopOptions::default())?;
+//! let mut input = AeroInput::from_velocity(
+//!     &Vector3::new(18.0, 0.0, 1.0), Vector3::zeros(), 1.2, Controls::default(), morphing.at(2.0))?;
+//! input.time = 2.0;
+//! let loads = aero.loads(&input)?;
+//! assert!(loads.force.z < 0.0); // lift, up
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+use crate::error::{PanelError, Result};
+use crate::flow::{body_to_stability, FlowCondition};
+use crate::loads::{Coefficients, StabilityDerivatives};
+use crate::surface_motion::SurfaceMotion;
+use crate::vortex_lattice::{VlmOptions, VortexLattice};
+use morph_dynamics_core::aero::{loads_from_coefficients, AeroInput, AeroLoads, AeroModel, Controls, CHANNELS};
+use morph_dynamics_core::morph::Morphing;
+use morph_dynamics_core::DynamicsError;
+use morph_geometry::definition::AircraftDefinition;
+use morph_geometry::Lattice;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
+
+/// When the model builds the lattice of a new shape.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Refresh {
+    /// At every evaluation (a shape that has not changed is not rebuilt).
+    EveryEvaluation,
+    /// At this rate, Hz: the shape and its surface velocities at the last multiple of the period.
+    Rate(f64),
+}
+
+/// What the model does between two updates of a [`Refresh::Rate`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Between {
+    /// Solves the held shape at each evaluation's flow (its factorisation kept): exact in the flow.
+    #[default]
+    Solve,
+    /// Extends the coefficients of the update's flow to each evaluation's flow by their derivatives
+    /// in α, β, the rates and the controls (a first-order model about the update).
+    Linearised,
+    /// Holds the coefficients of the update's flow (the loads follow the dynamic pressure and the
+    /// wind axes only).
+    Hold,
+}
+
+/// Options of [`LatticeInTheLoop`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub struct LoopOptions {
+    /// When to rebuild the lattice.
+    pub refresh: Refresh,
+    /// What to do between updates.
+    pub between: Between,
+    /// Include the surfaces' own velocity (from the schedules' rates) in the flow they see.
+    pub surface_motion: bool,
+    /// The lattice's options.
+    pub vlm: VlmOptions,
+}
+
+impl Default for LoopOptions {
+    /// A 50 Hz update, each evaluation solved, with the surfaces' motion, on the default lattice.
+    fn default() -> Self {
+        Self { refresh: Refresh::Rate(50.0), between: Between::Solve, surface_motion: true, vlm: VlmOptions::default() }
+    }
+}
+
+impl LoopOptions {
+    /// These options with another refresh.
+    pub fn with_refresh(self, refresh: Refresh) -> Self {
+        Self { refresh, ..self }
+    }
+
+    /// These options with another treatment between updates.
+    pub fn with_between(self, between: Between) -> Self {
+        Self { between, ..self }
+    }
+
+    /// These options with the surfaces' motion on or off.
+    pub fn with_surface_motion(self, surface_motion: bool) -> Self {
+        Self { surface_motion, ..self }
+    }
+}
+
+/// How much work a model has done.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct LoopStatistics {
+    /// Lattices built and factorised.
+    pub shapes: usize,
+    /// Solves (each one flow, or one flow and its derivatives).
+    pub solves: usize,
+    /// Evaluations.
+    pub evaluations: usize,
+}
+
+/// One shape's factorised lattice, its motion and its reference area, chord and span.
+#[derive(Debug)]
+struct Shape {
+    key: Vec<u64>,
+    model: VortexLattice,
+    motion: Option<SurfaceMotion>,
+    reference: [f64; 3],
+}
+
+/// The coefficients of an update's flow, and their derivatives for [`Between::Linearised`].
+#[derive(Debug)]
+struct Held {
+    slot: i64,
+    shape: Arc<Shape>,
+    flow: FlowCondition,
+    coefficients: Coefficients,
+    derivatives: Option<StabilityDerivatives>,
+}
+
+/// The lattice of an aircraft definition's current shape as the aerodynamic model of a simulation
+/// (see the [module](self)).
+#[derive(Debug)]
+pub struct LatticeInTheLoop {
+    definition: AircraftDefinition,
+    morphing: Morphing,
+    options: LoopOptions,
+    /// The definition's control driven by each surface channel ([`Controls::surface`]).
+    channels: Vec<String>,
+    shapes: Mutex<Vec<Arc<Shape>>>,
+    held: Mutex<Option<Held>>,
+    counts: [AtomicUsize; 3],
+}
+
+/// How many recent shapes are kept (a step's stages straddle at most two updates).
+const KEPT_SHAPES: usize = 2;
+
+/// The finite-difference half interval of the surface velocities, s.
+const MOTION_STEP: f64 = 1e-3;
+
+impl Clone for LatticeInTheLoop {
+    /// A model with the same definition, schedules and options, and no shapes built yet.
+    fn clone(&self) -> Self {
+        Self::from_parts(self.definition.clone(), self.morphing, self.options, self.channels.clone())
+    }
+}
+
+impl LatticeInTheLoop {
+    /// The model of `definition` flying the morph schedules `morphing` (the aircraft's own, in the
+    /// order of the definition's parameters: they give the shape at a [`Refresh::Rate`] update and
+    /// the surfaces' velocities). Its controls are flown by the channels of the same names
+    /// ([`CHANNELS`]), then the others in the definition's order ([`Controls::other`]).
+    pub fn new(definition: &AircraftDefinition, morphing: Morphing, options: LoopOptions) -> Result<Self> {
+        definition.validate()?;
+        if morphing.len() != definition.parameters.len() {
+            return Err(PanelError::Dynamics(DynamicsError::OutOfRange {
+                name: "number of morph schedules",
+                value: morphing.len() as f64,
+                valid: "one per parameter of the definition",
+            }));
+        }
+        if let Refresh::Rate(hz) = options.refresh {
+            if !(hz.is_finite() && hz > 0.0) {
+                return Err(PanelError::Flow { name: "aerodynamic rate", value: hz, valid: "finite and > 0" });
+            }
+        }
+        let controls = definition.controls();
+        let mut channels: Vec<String> = CHANNELS.iter().map(|c| c.to_string()).collect();
+        channels.extend(controls.iter().filter(|c| !CHANNELS.contains(&c.as_str())).cloned());
+        if channels.len() > Controls::SURFACES {
+            return Err(PanelError::Dynamics(DynamicsError::TooManyChannels {
+                found: channels.len(),
+                most: Controls::SURFACES,
+            }));
+        }
+        // Primary channels the definition lacks fly nothing.
+        let channels = channels.into_iter().map(|c| if controls.contains(&c) { c } else { String::new() }).collect();
+        Ok(Self::from_parts(definition.clone(), morphing, options, channels))
+    }
+
+    fn from_parts(
+        definition: AircraftDefinition,
+        morphing: Morphing,
+        options: LoopOptions,
+        channels: Vec<String>,
+    ) -> Self {
+        Self {
+            definition,
+            morphing,
+            options,
+            channels,
+            shapes: Mutex::new(Vec::new()),
+            held: Mutex::new(None),
+            counts: Default::default(),
+        }
+    }
+
+    /// The options.
+    pub fn options(&self) -> LoopOptions {
+        self.options
+    }
+
+    /// The controls this model flies, in the order of [`Controls::surface`] (empty where the
+    /// definition has no control of a primary channel's name).
+    pub fn channels(&self) -> impl Iterator<Item = &str> {
+        self.channels.iter().map(String::as_str)
+    }
+
+    /// The work done so far.
+    pub fn statistics(&self) -> LoopStatistics {
+        let [shapes, solves, evaluations] = self.counts.each_ref().map(|c| c.load(Ordering::Relaxed));
+        LoopStatistics { shapes, solves, evaluations }
+    }
+
+    /// The flow of an input, its controls by name.
+    fn flow(&self, input: &AeroInput) -> Result<FlowCondition> {
+        let mut flow = FlowCondition {
+            airspeed: input.airspeed,
+            alpha: input.alpha,
+            beta: input.beta,
+            rates: input.rates,
+            density: input.density,
+            ..FlowCondition::default()
+        };
+        for (k, name) in self.channels.iter().enumerate() {
+            let deflection = input.controls.surface(k);
+            if !name.is_empty() && deflection != 0.0 {
+                flow.controls.insert(name.clone(), deflection);
+            }
+        }
+        Ok(flow)
+    }
+
+    /// The shape (values and rates) an evaluation at `input` sees, and the update slot it is in.
+    fn shape_at(&self, input: &AeroInput) -> (Vec<f64>, Vec<f64>, i64) {
+        let rates_at = |t: f64| -> Vec<f64> {
+            (0..self.morphing.len()).map(|k| self.morphing.sample(k, t).map_or(0.0, |s| s.rate)).collect()
+        };
+        match self.options.refresh {
+            Refresh::EveryEvaluation => (input.morph.values().to_vec(), rates_at(input.time), 0),
+            Refresh::Rate(hz) => {
+                // The last update instant; a stage a rounding error short of it belongs to it.
+                let slot = (input.time * hz + 1e-9).floor() as i64;
+                let t = slot as f64 / hz;
+                (self.morphing.at(t).values().to_vec(), rates_at(t), slot)
+            }
+        }
+    }
+
+    /// The factorised lattice of a shape, built unless one of the last is the same.
+    fn shape(&self, values: &[f64], rates: &[f64]) -> Result<Arc<Shape>> {
+        let moving = self.options.surface_motion && rates.iter().any(|r| *r != 0.0);
+        let key: Vec<u64> = values.iter().chain(rates.iter().filter(|_| moving)).map(|v| v.to_bits()).collect();
+        let mut shapes = self.shapes.lock().map_err(|_| PanelError::Database("a lattice cache was poisoned".into()))?;
+        if let Some(s) = shapes.iter().find(|s| s.key == key) {
+            return Ok(s.clone());
+        }
+        let definition = &self.definition;
+        let cg = definition.centre_of_gravity(values)?;
+        let lattice_at = |p: &[f64]| -> Result<Lattice> { Ok(Lattice::new(&definition.geometry(p, cg)?.surfaces)?) };
+        let geometry = definition.geometry(values, cg)?;
+        let lattice = Lattice::new(&geometry.surfaces)?;
+        let motion = if moving {
+            let shifted =
+                |sign: f64| -> Vec<f64> { values.iter().zip(rates).map(|(v, r)| v + sign * r * MOTION_STEP).collect() };
+            Some(SurfaceMotion::between(&lattice_at(&shifted(-1.0))?, &lattice_at(&shifted(1.0))?, 2.0 * MOTION_STEP)?)
+        } else {
+            None
+        };
+        let store = self.options.between == Between::Solve || self.options.refresh == Refresh::EveryEvaluation;
+        let model =
+            VortexLattice::new(lattice, geometry.reference, self.options.vlm.with_stored_force_influence(store))?;
+        let r = geometry.reference;
+        let shape = Arc::new(Shape { key, model, motion, reference: [r.area, r.chord, r.span] });
+        self.counts[0].fetch_add(1, Ordering::Relaxed);
+        shapes.insert(0, shape.clone());
+        shapes.truncate(KEPT_SHAPES);
+        Ok(shape)
+    }
+
+    /// The coefficients (drag with the profile drag) of a shape at a flow.
+    fn solve(&self, shape: &Shape, flow: &FlowCondition) -> Result<Coefficients> {
+        self.counts[1].fetch_add(1, Ordering::Relaxed);
+        let solution = match &shape.motion {
+            Some(motion) => shape.model.solve_moving(flow, motion)?,
+            None => shape.model.solve(flow)?,
+        };
+        Ok(solution.total.coefficients)
+    }
+
+    /// The coefficients at `input` from the update of its slot, held or extended to its flow.
+    fn at_update(&self, slot: i64, shape: Arc<Shape>, flow: FlowCondition) -> Result<(Arc<Shape>, Coefficients)> {
+        let mut held = self.held.lock().map_err(|_| PanelError::Database("a lattice cache was poisoned".into()))?;
+        let current = held.as_ref().filter(|h| h.slot == slot && Arc::ptr_eq(&h.shape, &shape));
+        let h = match current {
+            Some(h) => h,
+            None => {
+                self.counts[1].fetch_add(1, Ordering::Relaxed);
+                let (coefficients, derivatives) = if self.options.between == Between::Linearised {
+                    let (s, d) = match &shape.motion {
+                        Some(motion) => shape.model.derivatives_moving(&flow, motion)?,
+                        None => shape.model.derivatives(&flow)?,
+                    };
+                    (s.total.coefficients, Some(d))
+                } else {
+                    self.counts[1].fetch_sub(1, Ordering::Relaxed);
+                    (self.solve(&shape, &flow)?, None)
+                };
+                held.insert(Held { slot, shape: shape.clone(), flow: flow.clone(), coefficients, derivatives })
+            }
+        };
+        let Some(d) = &h.derivatives else { return Ok((shape, h.coefficients)) };
+        // The first-order change from the update's flow: angles, stability-axis rates per
+        // b/2V, c/2V, b/2V, and each control.
+        let [_, chord, span] = shape.reference;
+        let hat = |f: &FlowCondition| {
+            let s = body_to_stability(f.alpha, f.rates);
+            [s.x * span, s.y * chord, s.z * span].map(|r| r / (2.0 * f.airspeed))
+        };
+        let (now, then) = (hat(&flow), hat(&h.flow));
+        let mut c = h.coefficients;
+        let terms = [
+            (&d.alpha, flow.alpha - h.flow.alpha),
+            (&d.beta, flow.beta - h.flow.beta),
+            (&d.roll_rate, now[0] - then[0]),
+            (&d.pitch_rate, now[1] - then[1]),
+            (&d.yaw_rate, now[2] - then[2]),
+        ];
+        for (per, change) in terms {
+            c = c.plus(per.scaled(change));
+        }
+        for (name, per) in &d.controls {
+            let at = |f: &FlowCondition| f.controls.get(name).copied().unwrap_or(0.0);
+            c = c.plus(per.scaled(at(&flow) - at(&h.flow)));
+        }
+        Ok((shape, c))
+    }
+}
+
+impl AeroModel for LatticeInTheLoop {
+    /// The loads at the input's flow, controls and time (the shape from the input's morph state
+    /// for [`Refresh::EveryEvaluation`], from the schedules at the update otherwise), in body axes
+    /// about the shape's centre of gravity.
+    fn loads(&self, input: &AeroInput) -> morph_dynamics_core::Result<AeroLoads> {
+        self.counts[2].fetch_add(1, Ordering::Relaxed);
+        let evaluate = || -> Result<([f64; 3], Coefficients)> {
+            let (values, rates, slot) = self.shape_at(input);
+            let shape = self.shape(&values, &rates)?;
+            let flow = self.flow(input)?;
+            let (shape, c) = match (self.options.refresh, self.options.between) {
+                (Refresh::EveryEvaluation, _) | (_, Between::Solve) => {
+                    let c = self.solve(&shape, &flow)?;
+                    (shape, c)
+                }
+                _ => self.at_update(slot, shape, flow)?,
+            };
+            Ok((shape.reference, c))
+        };
+        let (reference, c) = evaluate().map_err(|e| DynamicsError::Aerodynamics(e.to_string()))?;
+        Ok(loads_from_coefficients(
+            input,
+            reference,
+            [c.lift, c.drag + self.definition.cd0, c.side, c.roll, c.pitch, c.yaw],
+        ))
+    }
+}
