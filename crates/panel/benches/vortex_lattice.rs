@@ -96,5 +96,57 @@ fn unsteady(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench, unsteady);
+/// The lattice in the loop on the default aircraft (328 vortices): one second of flight at 100 Hz
+/// (RK4) during its sweep-and-span morph, with the shape updated at 50 Hz, each way between updates,
+/// and every evaluation; the same second on the lattice database's tables as the reference. A
+/// second of flight in one second of computing is real time.
+fn in_the_loop(c: &mut Criterion) {
+    use morph_dynamics_core::aero::{Controls, TableAero};
+    use morph_dynamics_core::aircraft::State;
+    use morph_dynamics_core::definition;
+    use morph_dynamics_core::morph::Morphing;
+    use morph_dynamics_core::scenario::{fly, Scenario};
+    use morph_dynamics_core::schedule::Schedule;
+    use morph_geometry::definition::AircraftDefinition;
+    use morph_panel::database::{self, DatabaseOptions};
+    use morph_panel::in_the_loop::{Between, LatticeInTheLoop, LoopOptions, Refresh};
+    let mut group = c.benchmark_group("lattice_in_the_loop_thesis_mav_1s_of_morph");
+    group.sample_size(10);
+    let file = AircraftDefinition::thesis_mav();
+    let morphing = Morphing::from([
+        Schedule::ramp(0.0, 30f64.to_radians(), 0.0, 2.0).unwrap(),
+        Schedule::ramp(0.0, 1.0, 0.0, 2.0).unwrap(),
+    ]);
+    let alpha = 2.6f64.to_radians();
+    let mut x0 = State::zeros();
+    (x0[0], x0[2], x0[7], x0[11]) = (18.288 * alpha.cos(), 18.288 * alpha.sin(), alpha, -60.96);
+    let controls = Controls { elevator: -0.4f64.to_radians(), throttle: 0.3, ..Controls::default() };
+    let scenario = Scenario { start: 0.5, duration: 1.0, step: 0.01, record_every: 10 };
+    let law = move |_: f64, _: &State| Ok(controls);
+    let names = file.parameter_names();
+    for (name, options) in [
+        ("50_hz_solve", LoopOptions::default()),
+        ("50_hz_linearised", LoopOptions::default().with_between(Between::Linearised)),
+        ("50_hz_hold", LoopOptions::default().with_between(Between::Hold)),
+        ("every_evaluation", LoopOptions::default().with_refresh(Refresh::EveryEvaluation)),
+    ] {
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                let aero = LatticeInTheLoop::new(&file, morphing, options).unwrap();
+                let aircraft = definition::aircraft(&file, morphing, aero).unwrap();
+                fly(&aircraft, &x0, &law, &scenario, &names).unwrap()
+            })
+        });
+    }
+    let tables =
+        database::build(&file, &database::grid(&file).unwrap(), &DatabaseOptions::default(), &|_, _| ()).unwrap();
+    let table =
+        TableAero::new(tables, definition::default_reference(&file).unwrap(), &definition::constants(&file).unwrap())
+            .unwrap();
+    let aircraft = definition::aircraft(&file, morphing, table).unwrap();
+    group.bench_function("tables_reference", |b| b.iter(|| fly(&aircraft, &x0, &law, &scenario, &names).unwrap()));
+    group.finish();
+}
+
+criterion_group!(benches, bench, unsteady, in_the_loop);
 criterion_main!(benches);

@@ -38,11 +38,13 @@
 //! ```
 
 mod grid;
+mod morphing;
 mod motion;
 mod sheet;
 pub mod theory;
 
 pub use grid::SurfaceGrid;
+pub use morphing::{grids_of, MorphingMotion};
 pub use motion::{Motion, RigidMotion, SurfaceState};
 
 use crate::error::{PanelError, Result};

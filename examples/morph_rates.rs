@@ -1,0 +1,436 @@
+//! How fast may a wing change shape before quasi-steady tables stop describing it? The default
+//! aircraft's span, sweep and combined morphs over 2, 4, 9, 18 and 36 s, three ways:
+//!
+//! 1. **Tables**: the lattice database of the aircraft's file over its morph grid, interpolated.
+//! 2. **The lattice in the loop**: the same lattice solved for the shape of the moment at 50 Hz,
+//!    with the moving surfaces' velocity in the flow (`panel::in_the_loop`).
+//! 3. **The unsteady lattice** of the wing with its shed wake, morphing at the trim attitude
+//!    (`panel::unsteady::MorphingMotion`), against the steady lattice of the same wing at each
+//!    instant, frozen and with its surfaces' motion.
+//!
+//! At the start shape's trim (fixed α and elevator) it records the lift and pitching-moment
+//! coefficients through each morph from all three, fits the unsteady lattice's departure from the
+//! frozen shape as a first-order lag of each coefficient (C(t) ≈ C_frozen(t − τ)), and flies
+//! the six-degree-of-freedom aircraft open-loop through each morph on the tables and on the
+//! lattice in the loop.
+//!
+//! ```text
+//! cargo run --release --example morph_rates [-- --out DIR]
+//! ```
+//!
+//! Writes `coefficients_<morph>_T<s>.csv` (t_s, morph_fraction, CL and Cm from the tables, the
+//! lattice in the loop, and the wing's frozen, moving and unsteady lattices),
+//! `flight_<morph>_T<s>.csv` (t_s, altitude change, pitch and angle of attack on both models),
+//! `transient_fit.csv` (per morph and duration: reduced frequency, the lags τ of CL and Cm, the
+//! largest departures from quasi-steady as a share of the morph's change, and the flights'
+//! largest differences), and `wing_lift_<morph>.png`, `altitude_<morph>.png`.
+
+mod common;
+
+use common::{line_plot, output_folder, Series};
+use morph_dynamics::control::trim::{trim, Trim, TrimBounds, TrimTarget};
+use morph_dynamics::dynamics::aero::{AeroInput, AeroModel, TableAero};
+use morph_dynamics::dynamics::aircraft::{Aircraft, State};
+use morph_dynamics::dynamics::atmosphere::isa;
+use morph_dynamics::dynamics::builtin;
+use morph_dynamics::dynamics::definition;
+use morph_dynamics::dynamics::morph::Morphing;
+use morph_dynamics::dynamics::scenario::{self, Scenario};
+use morph_dynamics::dynamics::schedule::Schedule;
+use morph_dynamics::geometry::definition::AircraftDefinition;
+use morph_dynamics::geometry::{Lattice, Reference, VortexPlacement};
+use morph_dynamics::nalgebra::Vector3;
+use morph_dynamics::panel::database::{self, DatabaseOptions};
+use morph_dynamics::panel::in_the_loop::{LatticeInTheLoop, LoopOptions};
+use morph_dynamics::panel::unsteady::{MorphingMotion, UnsteadyLattice, UvlmOptions};
+use morph_dynamics::panel::{FlowCondition, SurfaceMotion, VlmOptions, VortexCore, VortexLattice};
+use rayon::prelude::*;
+use std::error::Error;
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::Instant;
+
+type Result<T> = std::result::Result<T, Box<dyn Error>>;
+
+const DURATIONS: [f64; 5] = [2.0, 4.0, 9.0, 18.0, 36.0];
+/// The morph starts once the unsteady lattice's wake is longer than the wake it keeps.
+const MORPH_START: f64 = 1.0;
+/// Flight after the morph, s.
+const SETTLE: f64 = 5.0;
+const STEP: f64 = 0.01;
+/// The unsteady lattice's step (2.4 chords of travel at cruise) and the wake rows it keeps (48
+/// chords): at these morphs' reduced frequencies, 0.013 and below, the wake's lag is resolved by
+/// steps far shorter than the morph.
+const UVLM_STEP: f64 = 0.04;
+const WAKE_ROWS: usize = 20;
+/// The steady lattices and the tables are sampled every this many unsteady steps.
+const SAMPLE_EVERY: usize = 2;
+/// The unsteady lattice's core, as the steady lattice's default.
+const CORE: f64 = 1e-4;
+const FULL_SWEEP_DEG: f64 = 30.0;
+
+fn main() -> Result<()> {
+    let clock = Instant::now();
+    let out = output_folder("morph_rates")?;
+    let file = builtin::definition();
+    let grid = database::grid(&file)?;
+    let tables = database::build(&file, &grid, &DatabaseOptions::default(), &|_, _| ())?;
+    let table = TableAero::new(tables, definition::default_reference(&file)?, &definition::constants(&file)?)?;
+    let target =
+        TrimTarget { airspeed: file.cruise.speed, altitude: file.cruise.altitude, flight_path_angle: 0.0, time: 0.0 };
+    let full_sweep = FULL_SWEEP_DEG.to_radians();
+    let kinds: [(&str, f64, f64); 3] = [("span", 0.0, 1.0), ("sweep", full_sweep, 0.0), ("both", full_sweep, 1.0)];
+    let mut fit = String::from(
+        "morph,duration_s,reduced_frequency,tau_CL_s,tau_Cm_s,tau_CL_motion_only_s,tau_Cm_motion_only_s,\
+         unsteady_CL_departure_pct,unsteady_Cm_departure_pct,loop_vs_tables_CL_pct,loop_vs_tables_Cm_pct,\
+         flight_altitude_difference_m,flight_pitch_difference_deg\n",
+    );
+    let mut summary = String::new();
+    // The fifteen cases side by side (each solve is too small to fill both cores alone).
+    let cases: Vec<(&str, f64, f64, f64)> =
+        kinds.iter().flat_map(|&(k, sw, sp)| DURATIONS.map(|d| (k, sw, sp, d))).collect();
+    let results: Vec<std::result::Result<Case, String>> = cases
+        .par_iter()
+        .map(|&(kind, sweep_to, span_to, duration)| {
+            run_case(&file, &table, &target, kind, sweep_to, span_to, duration).map_err(|e| e.to_string())
+        })
+        .collect();
+    let results = results.into_iter().collect::<std::result::Result<Vec<_>, _>>()?;
+    for (kind, _, _) in kinds {
+        let (mut wing_lift, mut altitude) = (Vec::new(), Vec::new());
+        for case in results.iter().filter(|c| c.kind == kind) {
+            let Case { duration, rows, flights, lags, k, .. } = case;
+            let duration = *duration;
+            write_rows(&out.join(format!("coefficients_{kind}_T{duration:.0}.csv")), rows)?;
+            let (loop_cl, loop_cm) = loop_departure(rows);
+            write_flights(&out.join(format!("flight_{kind}_T{duration:.0}.csv")), flights)?;
+            let dh = flights.iter().map(|f| (f.1 - f.4).abs()).fold(0.0, f64::max);
+            let dtheta = flights.iter().map(|f| (f.2 - f.5).abs()).fold(0.0, f64::max);
+            let _ = writeln!(
+                fit,
+                "{kind},{duration:.0},{k:.6},{:.5},{:.5},{:.5},{:.5},{:.3},{:.3},{:.3},{:.3},{dh:.4},{dtheta:.4}",
+                lags.cl,
+                lags.cm,
+                lags.cl_motion,
+                lags.cm_motion,
+                lags.cl_departure,
+                lags.cm_departure,
+                loop_cl,
+                loop_cm
+            );
+            let _ = writeln!(
+                summary,
+                "{kind:>5} over {duration:>4.0} s (k = {k:.4}): tau_CL {:+.4} s, tau_Cm {:+.4} s; unsteady departs {:.2} % (CL) {:.2} % (Cm) of the change; \
+                 loop vs tables {:.2} % / {:.2} %; flights differ by {dh:.3} m, {dtheta:.3} deg",
+                lags.cl, lags.cm, lags.cl_departure, lags.cm_departure, loop_cl, loop_cm
+            );
+            let label = format!("over {duration:.0} s");
+            wing_lift.push(Series {
+                label: label.clone(),
+                points: rows
+                    .iter()
+                    .map(|r| ((r.t - MORPH_START) / duration, r.unsteady[0] - r.frozen[0] - lags.static_cl(r)))
+                    .collect(),
+                dashed: false,
+            });
+            altitude.push(Series {
+                label: format!("{label}, lattice in the loop"),
+                points: flights.iter().map(|f| (f.0, f.4)).collect(),
+                dashed: false,
+            });
+            altitude.push(Series {
+                label: format!("{label}, tables"),
+                points: flights.iter().map(|f| (f.0, f.1)).collect(),
+                dashed: true,
+            });
+        }
+        line_plot(
+            &out.join(format!("wing_lift_{kind}.png")),
+            &format!("{kind} morph: the unsteady wing's lift above the frozen shape's, static part removed"),
+            "time since the morph's start / its duration",
+            "ΔC_L (unsteady − frozen)",
+            &wing_lift,
+            false,
+        )?;
+        line_plot(
+            &out.join(format!("altitude_{kind}.png")),
+            &format!("{kind} morph, open loop: altitude change"),
+            "t, s",
+            "Δh, m",
+            &altitude,
+            true,
+        )?;
+    }
+    std::fs::write(out.join("transient_fit.csv"), &fit)?;
+    print!("{summary}");
+    println!("wrote {} in {:.1} s", out.display(), clock.elapsed().as_secs_f64());
+    Ok(())
+}
+
+/// One morph's results.
+struct Case {
+    kind: &'static str,
+    duration: f64,
+    rows: Vec<Row>,
+    flights: Vec<FlightRow>,
+    lags: Lags,
+    /// The morph's reduced frequency πc/(2VT).
+    k: f64,
+}
+
+fn run_case(
+    file: &AircraftDefinition,
+    table: &TableAero,
+    target: &TrimTarget,
+    kind: &'static str,
+    sweep_to: f64,
+    span_to: f64,
+    duration: f64,
+) -> Result<Case> {
+    let morphing = morph(sweep_to, span_to, duration)?;
+    let tables_aircraft = definition::aircraft(file, morphing, table.clone())?;
+    let trimmed = trim(&tables_aircraft, target, &TrimBounds::default())?;
+    let loop_aero = LatticeInTheLoop::new(file, morphing, LoopOptions::default())?;
+    let rows = coefficients(file, morphing, &tables_aircraft, &loop_aero, &trimmed, duration)?;
+    let c = file.reference_at(&file.defaults())?[1];
+    let k = std::f64::consts::PI * c / (2.0 * file.cruise.speed * duration);
+    let lags = Lags::of(&rows);
+    let flights = fly_both(file, morphing, &tables_aircraft, &trimmed, duration, target)?;
+    Ok(Case { kind, duration, rows, flights, lags, k })
+}
+
+fn morph(sweep_to: f64, span_to: f64, duration: f64) -> Result<Morphing> {
+    let schedule = |to: f64| {
+        if to == 0.0 {
+            Schedule::constant(0.0)
+        } else {
+            Schedule::ramp(0.0, to, MORPH_START, MORPH_START + duration)
+        }
+    };
+    Ok(Morphing::from([schedule(sweep_to)?, schedule(span_to)?]))
+}
+
+/// One sample at the fixed trim flight: [CL, Cm] from each model.
+struct Row {
+    t: f64,
+    fraction: f64,
+    tables: [f64; 2],
+    in_the_loop: [f64; 2],
+    frozen: [f64; 2],
+    moving: [f64; 2],
+    unsteady: [f64; 2],
+}
+
+/// The coefficients through the morph at the start shape's trim, every unsteady step.
+fn coefficients(
+    file: &AircraftDefinition,
+    morphing: Morphing,
+    aircraft: &Aircraft<TableAero>,
+    loop_aero: &LatticeInTheLoop,
+    trimmed: &Trim,
+    duration: f64,
+) -> Result<Vec<Row>> {
+    let speed = file.cruise.speed;
+    let density = isa(file.cruise.altitude)?.density;
+    let start = file.defaults();
+    let [area, chord, span] = file.reference_at(&start)?;
+    let cg0 = file.centre_of_gravity(&start)?;
+    let reference = Reference { area, chord, span, point: cg0 };
+    let motion = MorphingMotion::new(file, morphing, &["wing"], trimmed.alpha)?;
+    let options = UvlmOptions::new(speed).with_density(density).with_step(UVLM_STEP).with_max_wake_rows(WAKE_ROWS);
+    let mut wing = UnsteadyLattice::new(motion, reference, options.with_core(CORE))?;
+    let history = wing.run_for(MORPH_START + duration + 0.5)?;
+    let end = MORPH_START + duration;
+    let wing_lattice = |p: &[f64], cg: Vector3<f64>| -> Result<(Lattice, Reference)> {
+        let g = file.geometry(p, cg)?;
+        let chosen: Vec<_> = g.surfaces.into_iter().filter(|s| s.wing.name == "wing").collect();
+        Ok((Lattice::with_placement(&chosen, VortexPlacement::MeanSurface)?, Reference { point: cg, ..reference }))
+    };
+    let mut rows = Vec::new();
+    for h in history.iter().filter(|h| h.time >= MORPH_START - 0.2).step_by(SAMPLE_EVERY) {
+        let t = h.time;
+        let morph = morphing.at(t);
+        let p = morph.values();
+        let velocity = speed * Vector3::new(trimmed.alpha.cos(), 0.0, trimmed.alpha.sin());
+        let mut input = AeroInput::from_velocity(&velocity, Vector3::zeros(), density, trimmed.controls, morph)?;
+        input.time = t;
+        let qs = input.dynamic_pressure();
+        let table = aircraft.aero.coefficients(&input)?;
+        let loads = loop_aero.loads(&input)?;
+        let [s_now, c_now, _] = file.reference_at(p)?;
+        let (sa, ca) = trimmed.alpha.sin_cos();
+        let in_the_loop =
+            [(loads.force.x * sa - loads.force.z * ca) / (qs * s_now), loads.moment.y / (qs * s_now * c_now)];
+        // The wing's steady lattice at this shape (its moment about this shape's cg), frozen and
+        // with the surfaces' velocities, on the unsteady lattice's reference.
+        let cg = file.centre_of_gravity(p)?;
+        let (lattice, r) = wing_lattice(p, cg)?;
+        let rates: Vec<f64> = (0..p.len()).map(|k| morphing.sample(k, t).map_or(0.0, |s| s.rate)).collect();
+        let dt = 1e-3;
+        let shifted = |sign: f64| -> Vec<f64> { p.iter().zip(&rates).map(|(v, r)| v + sign * r * dt).collect() };
+        let surface_motion = SurfaceMotion::between(
+            &wing_lattice(&shifted(-1.0), cg)?.0,
+            &wing_lattice(&shifted(1.0), cg)?.0,
+            2.0 * dt,
+        )?;
+        let steady = VortexLattice::new(lattice, r, VlmOptions::default().with_core(VortexCore::Uniform(CORE)))?;
+        let flow = FlowCondition { density, ..FlowCondition::new(speed, trimmed.alpha) };
+        let pair = |c: &morph_dynamics::panel::Coefficients| [c.lift, c.pitch];
+        let frozen = pair(&steady.solve(&flow)?.total.coefficients);
+        let moving = pair(&steady.solve_moving(&flow, &surface_motion)?.total.coefficients);
+        rows.push(Row {
+            t,
+            fraction: ((t - MORPH_START) / duration).clamp(0.0, 1.0),
+            tables: [table[0], table[4]],
+            in_the_loop,
+            frozen,
+            moving,
+            unsteady: pair(&h.loads.coefficients),
+        });
+        if t > end + 0.5 {
+            break;
+        }
+    }
+    Ok(rows)
+}
+
+fn write_rows(path: &Path, rows: &[Row]) -> Result<()> {
+    let mut csv = String::from(
+        "t_s,morph_fraction,CL_tables,Cm_tables,CL_loop,Cm_loop,CL_wing_frozen,Cm_wing_frozen,CL_wing_moving,Cm_wing_moving,CL_wing_unsteady,Cm_wing_unsteady\n",
+    );
+    for r in rows {
+        let _ = write!(csv, "{:.4},{:.6}", r.t, r.fraction);
+        for v in r.tables.iter().chain(&r.in_the_loop).chain(&r.frozen).chain(&r.moving).chain(&r.unsteady) {
+            let _ = write!(csv, ",{v:.8}");
+        }
+        csv.push('\n');
+    }
+    Ok(std::fs::write(path, csv)?)
+}
+
+/// The first-order lags that fit the unsteady (and the moving quasi-steady) wing against the
+/// frozen one, and the unsteady wing's largest departure as a share of the morph's change.
+///
+/// The departure $C - C_\text{frozen}$ has a static part, the small difference between the
+/// unsteady lattice's converged wake and the steady lattice's, which changes with the shape: it is
+/// taken from the still shapes before and after the morph ($a$, and $a + b$ at its end, linear in
+/// the morph's progress $f$ between). The lag is the least-squares fit of the rest,
+/// $C - C_\text{frozen} - a - b f \approx -\tau\,\dot C_\text{frozen}$, over the samples.
+struct Lags {
+    cl: f64,
+    cm: f64,
+    cl_motion: f64,
+    cm_motion: f64,
+    cl_departure: f64,
+    cm_departure: f64,
+    /// The static part of the lift's departure: (a, b).
+    static_lift: [f64; 2],
+}
+
+impl Lags {
+    fn of(rows: &[Row]) -> Self {
+        // (a, b, τ) for one coefficient of one model.
+        let fit = |k: usize, model: fn(&Row) -> f64| -> [f64; 3] {
+            let departure = |r: &Row| model(r) - r.frozen[k];
+            let (first, last) = (&rows[0], &rows[rows.len() - 1]);
+            let (a, b) = (departure(first), departure(last) - departure(first));
+            let (mut num, mut den) = (0.0, 0.0);
+            for w in rows.windows(3) {
+                let rate = (w[2].frozen[k] - w[0].frozen[k]) / (w[2].t - w[0].t);
+                num += (departure(&w[1]) - a - b * w[1].fraction) * rate;
+                den += rate * rate;
+            }
+            [a, b, if den > 0.0 { -num / den } else { 0.0 }]
+        };
+        let departure = |k: usize, [a, b, _]: [f64; 3]| {
+            let values = rows.iter().map(|r| r.frozen[k]);
+            let change = values.clone().fold(f64::NEG_INFINITY, f64::max) - values.fold(f64::INFINITY, f64::min);
+            let most =
+                rows.iter().map(|r| (r.unsteady[k] - r.frozen[k] - a - b * r.fraction).abs()).fold(0.0, f64::max);
+            100.0 * most / change.max(1e-12)
+        };
+        let (lift, moment) = (fit(0, |r| r.unsteady[0]), fit(1, |r| r.unsteady[1]));
+        Self {
+            cl: lift[2],
+            cm: moment[2],
+            cl_motion: fit(0, |r| r.moving[0])[2],
+            cm_motion: fit(1, |r| r.moving[1])[2],
+            cl_departure: departure(0, lift),
+            cm_departure: departure(1, moment),
+            static_lift: [lift[0], lift[1]],
+        }
+    }
+
+    /// The static part of the lift's departure at a sample.
+    fn static_cl(&self, r: &Row) -> f64 {
+        self.static_lift[0] + self.static_lift[1] * r.fraction
+    }
+}
+
+/// The lattice in the loop's largest difference from the tables through the morph, beyond their
+/// difference at the start, as a share of the tables' change (CL, Cm), in percent.
+fn loop_departure(rows: &[Row]) -> (f64, f64) {
+    let share = |k: usize| {
+        let values = rows.iter().map(|r| r.tables[k]);
+        let change = values.clone().fold(f64::NEG_INFINITY, f64::max) - values.fold(f64::INFINITY, f64::min);
+        // The difference at the start shape (the tables' linearisation in α) taken out.
+        let base = rows[0].in_the_loop[k] - rows[0].tables[k];
+        let most = rows.iter().map(|r| (r.in_the_loop[k] - r.tables[k] - base).abs()).fold(0.0, f64::max);
+        100.0 * most / change.max(1e-12)
+    };
+    (share(0), share(1))
+}
+
+/// (t, Δh, θ, α on the tables; Δh, θ, α in the loop), degrees for the angles.
+type FlightRow = (f64, f64, f64, f64, f64, f64, f64);
+
+/// Both models flown open-loop from their own trims through the morph and after it.
+fn fly_both(
+    file: &AircraftDefinition,
+    morphing: Morphing,
+    tables_aircraft: &Aircraft<TableAero>,
+    tables_trim: &Trim,
+    duration: f64,
+    target: &TrimTarget,
+) -> Result<Vec<FlightRow>> {
+    let scenario = Scenario { start: 0.0, duration: MORPH_START + duration + SETTLE, step: STEP, record_every: 10 };
+    let names = file.parameter_names();
+    let flown =
+        |aircraft: &dyn Fn(&State, &scenario::ControlLaw) -> Result<morph_dynamics::dynamics::history::TimeHistory>,
+         trimmed: &Trim| {
+            let controls = trimmed.controls;
+            aircraft(&trimmed.state, &move |_, _| Ok(controls))
+        };
+    let on_tables = flown(&|x, law| Ok(scenario::fly(tables_aircraft, x, law, &scenario, &names)?), tables_trim)?;
+    let loop_aircraft =
+        definition::aircraft(file, morphing, LatticeInTheLoop::new(file, morphing, LoopOptions::default())?)?;
+    let loop_trim = trim(&loop_aircraft, target, &TrimBounds::default())?;
+    let in_the_loop = flown(&|x, law| Ok(scenario::fly(&loop_aircraft, x, law, &scenario, &names)?), &loop_trim)?;
+    let columns = |h: &morph_dynamics::dynamics::history::TimeHistory| -> Result<[Vec<f64>; 4]> {
+        let c = |n: &str| h.channel(n).ok_or_else(|| format!("no channel {n}"));
+        Ok([c("t_s")?, c("h_m")?, c("theta_rad")?, c("alpha_rad")?])
+    };
+    let ([t, h1, th1, a1], [_, h2, th2, a2]) = (columns(&on_tables)?, columns(&in_the_loop)?);
+    Ok((0..t.len())
+        .map(|i| {
+            (
+                t[i],
+                h1[i] - h1[0],
+                th1[i].to_degrees(),
+                a1[i].to_degrees(),
+                h2[i] - h2[0],
+                th2[i].to_degrees(),
+                a2[i].to_degrees(),
+            )
+        })
+        .collect())
+}
+
+fn write_flights(path: &Path, rows: &[FlightRow]) -> Result<()> {
+    let mut csv =
+        String::from("t_s,dh_tables_m,theta_tables_deg,alpha_tables_deg,dh_loop_m,theta_loop_deg,alpha_loop_deg\n");
+    for r in rows {
+        let _ = writeln!(csv, "{:.2},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5}", r.0, r.1, r.2, r.3, r.4, r.5, r.6);
+    }
+    Ok(std::fs::write(path, csv)?)
+}
