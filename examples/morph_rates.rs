@@ -11,8 +11,9 @@
 //! At the start shape's trim (fixed α and elevator) it records the lift and pitching-moment
 //! coefficients through each morph from all three, fits the unsteady lattice's departure from the
 //! frozen shape as a first-order lag of each coefficient (C(t) ≈ C_frozen(t − τ)), and flies
-//! the six-degree-of-freedom aircraft open-loop through each morph on the tables and on the
-//! lattice in the loop.
+//! the six-degree-of-freedom aircraft open-loop through each morph on the tables, on the lattice
+//! in the loop, and (for the 2 s and 4 s morphs) on the lattice in the loop with the unsteady
+//! lattice of the wing coupled (`panel::coupled`).
 //!
 //! ```text
 //! cargo run --release --example morph_rates [-- --out DIR]
@@ -20,7 +21,9 @@
 //!
 //! Writes `coefficients_<morph>_T<s>.csv` (t_s, morph_fraction, CL and Cm from the tables, the
 //! lattice in the loop, and the wing's frozen, moving and unsteady lattices),
-//! `flight_<morph>_T<s>.csv` (t_s, altitude change, pitch and angle of attack on both models),
+//! `flight_<morph>_T<s>.csv` (t_s, then altitude change, pitch and angle of attack on the tables,
+//! in the loop and coupled: `dh_tables_m,theta_tables_deg,alpha_tables_deg,dh_loop_m,…,
+//! dh_unsteady_m,theta_unsteady_deg,alpha_unsteady_deg`, the last three empty where not flown),
 //! `transient_fit.csv` (per morph and duration: reduced frequency, the lags τ of CL and Cm, the
 //! largest departures from quasi-steady as a share of the morph's change, and the flights'
 //! largest differences), and `wing_lift_<morph>.png`, `altitude_<morph>.png`.
@@ -40,6 +43,7 @@ use morph_dynamics::dynamics::schedule::Schedule;
 use morph_dynamics::geometry::definition::AircraftDefinition;
 use morph_dynamics::geometry::{Lattice, Reference, VortexPlacement};
 use morph_dynamics::nalgebra::Vector3;
+use morph_dynamics::panel::coupled::{CouplingOptions, UnsteadyInTheLoop};
 use morph_dynamics::panel::database::{self, DatabaseOptions};
 use morph_dynamics::panel::in_the_loop::{LatticeInTheLoop, LoopOptions};
 use morph_dynamics::panel::unsteady::{MorphingMotion, UnsteadyLattice, UvlmOptions};
@@ -63,6 +67,8 @@ const STEP: f64 = 0.01;
 /// steps far shorter than the morph.
 const UVLM_STEP: f64 = 0.04;
 const WAKE_ROWS: usize = 20;
+/// The morphs this fast or faster are flown with the unsteady lattice coupled as well, s.
+const UNSTEADY_FLIGHTS_UP_TO: f64 = 4.0;
 /// The steady lattices and the tables are sampled every this many unsteady steps.
 const SAMPLE_EVERY: usize = 2;
 /// The unsteady lattice's core, as the steady lattice's default.
@@ -83,7 +89,8 @@ fn main() -> Result<()> {
     let mut fit = String::from(
         "morph,duration_s,reduced_frequency,tau_CL_s,tau_Cm_s,tau_CL_motion_only_s,tau_Cm_motion_only_s,\
          unsteady_CL_departure_pct,unsteady_Cm_departure_pct,loop_vs_tables_CL_pct,loop_vs_tables_Cm_pct,\
-         flight_altitude_difference_m,flight_pitch_difference_deg\n",
+         flight_altitude_difference_m,flight_pitch_difference_deg,\
+         unsteady_flight_altitude_difference_m,unsteady_flight_pitch_difference_deg\n",
     );
     let mut summary = String::new();
     // The fifteen cases side by side (each solve is too small to fill both cores alone).
@@ -104,11 +111,17 @@ fn main() -> Result<()> {
             write_rows(&out.join(format!("coefficients_{kind}_T{duration:.0}.csv")), rows)?;
             let (loop_cl, loop_cm) = loop_departure(rows);
             write_flights(&out.join(format!("flight_{kind}_T{duration:.0}.csv")), flights)?;
-            let dh = flights.iter().map(|f| (f.1 - f.4).abs()).fold(0.0, f64::max);
-            let dtheta = flights.iter().map(|f| (f.2 - f.5).abs()).fold(0.0, f64::max);
+            let most = |a: fn(&FlightRow) -> Option<f64>| flights.iter().filter_map(a).fold(0.0, f64::max);
+            let dh = most(|f| Some((f.tables[0] - f.in_the_loop[0]).abs()));
+            let dtheta = most(|f| Some((f.tables[1] - f.in_the_loop[1]).abs()));
+            let coupled = flights.iter().all(|f| f.unsteady.is_some());
+            let dh_unsteady = most(|f| f.unsteady.map(|u| (u[0] - f.in_the_loop[0]).abs()));
+            let dtheta_unsteady = most(|f| f.unsteady.map(|u| (u[1] - f.in_the_loop[1]).abs()));
+            let unsteady_columns =
+                if coupled { format!("{dh_unsteady:.4},{dtheta_unsteady:.4}") } else { String::from(",") };
             let _ = writeln!(
                 fit,
-                "{kind},{duration:.0},{k:.6},{:.5},{:.5},{:.5},{:.5},{:.3},{:.3},{:.3},{:.3},{dh:.4},{dtheta:.4}",
+                "{kind},{duration:.0},{k:.6},{:.5},{:.5},{:.5},{:.5},{:.3},{:.3},{:.3},{:.3},{dh:.4},{dtheta:.4},{unsteady_columns}",
                 lags.cl,
                 lags.cm,
                 lags.cl_motion,
@@ -118,10 +131,15 @@ fn main() -> Result<()> {
                 loop_cl,
                 loop_cm
             );
+            let coupled_note = if coupled {
+                format!("; the coupled unsteady lattice differs from the loop by {dh_unsteady:.3} m, {dtheta_unsteady:.3} deg")
+            } else {
+                String::new()
+            };
             let _ = writeln!(
                 summary,
                 "{kind:>5} over {duration:>4.0} s (k = {k:.4}): tau_CL {:+.4} s, tau_Cm {:+.4} s; unsteady departs {:.2} % (CL) {:.2} % (Cm) of the change; \
-                 loop vs tables {:.2} % / {:.2} %; flights differ by {dh:.3} m, {dtheta:.3} deg",
+                 loop vs tables {:.2} % / {:.2} %; flights differ by {dh:.3} m, {dtheta:.3} deg{coupled_note}",
                 lags.cl, lags.cm, lags.cl_departure, lags.cm_departure, loop_cl, loop_cm
             );
             let label = format!("over {duration:.0} s");
@@ -135,12 +153,12 @@ fn main() -> Result<()> {
             });
             altitude.push(Series {
                 label: format!("{label}, lattice in the loop"),
-                points: flights.iter().map(|f| (f.0, f.4)).collect(),
+                points: flights.iter().map(|f| (f.t, f.in_the_loop[0])).collect(),
                 dashed: false,
             });
             altitude.push(Series {
                 label: format!("{label}, tables"),
-                points: flights.iter().map(|f| (f.0, f.1)).collect(),
+                points: flights.iter().map(|f| (f.t, f.tables[0])).collect(),
                 dashed: true,
             });
         }
@@ -195,7 +213,7 @@ fn run_case(
     let c = file.reference_at(&file.defaults())?[1];
     let k = std::f64::consts::PI * c / (2.0 * file.cruise.speed * duration);
     let lags = Lags::of(&rows);
-    let flights = fly_both(file, morphing, &tables_aircraft, &trimmed, duration, target)?;
+    let flights = fly_all(file, morphing, &tables_aircraft, &trimmed, duration, target)?;
     Ok(Case { kind, duration, rows, flights, lags, k })
 }
 
@@ -381,11 +399,19 @@ fn loop_departure(rows: &[Row]) -> (f64, f64) {
     (share(0), share(1))
 }
 
-/// (t, Δh, θ, α on the tables; Δh, θ, α in the loop), degrees for the angles.
-type FlightRow = (f64, f64, f64, f64, f64, f64, f64);
+/// One flight sample: t, then (Δh, θ, α) on the tables, in the loop, and with the unsteady
+/// lattice coupled (for the fast morphs), degrees for the angles.
+struct FlightRow {
+    t: f64,
+    tables: [f64; 3],
+    in_the_loop: [f64; 3],
+    unsteady: Option<[f64; 3]>,
+}
 
-/// Both models flown open-loop from their own trims through the morph and after it.
-fn fly_both(
+/// The models flown open-loop from their own trims through the morph and after it: the tables,
+/// the lattice in the loop, and for morphs of [`UNSTEADY_FLIGHTS_UP_TO`] seconds or less the
+/// lattice in the loop with the unsteady lattice of the wing coupled.
+fn fly_all(
     file: &AircraftDefinition,
     morphing: Morphing,
     tables_aircraft: &Aircraft<TableAero>,
@@ -393,44 +419,67 @@ fn fly_both(
     duration: f64,
     target: &TrimTarget,
 ) -> Result<Vec<FlightRow>> {
+    type History = morph_dynamics::dynamics::history::TimeHistory;
     let scenario = Scenario { start: 0.0, duration: MORPH_START + duration + SETTLE, step: STEP, record_every: 10 };
     let names = file.parameter_names();
-    let flown =
-        |aircraft: &dyn Fn(&State, &scenario::ControlLaw) -> Result<morph_dynamics::dynamics::history::TimeHistory>,
-         trimmed: &Trim| {
-            let controls = trimmed.controls;
-            aircraft(&trimmed.state, &move |_, _| Ok(controls))
-        };
-    let on_tables = flown(&|x, law| Ok(scenario::fly(tables_aircraft, x, law, &scenario, &names)?), tables_trim)?;
+    let fly = |aircraft: &dyn Fn(&State, &scenario::ControlLaw) -> Result<History>, trimmed: &Trim| {
+        let controls = trimmed.controls;
+        aircraft(&trimmed.state, &move |_, _| Ok(controls))
+    };
+    let on_tables = fly(&|x, law| Ok(scenario::fly(tables_aircraft, x, law, &scenario, &names)?), tables_trim)?;
     let loop_aircraft =
         definition::aircraft(file, morphing, LatticeInTheLoop::new(file, morphing, LoopOptions::default())?)?;
     let loop_trim = trim(&loop_aircraft, target, &TrimBounds::default())?;
-    let in_the_loop = flown(&|x, law| Ok(scenario::fly(&loop_aircraft, x, law, &scenario, &names)?), &loop_trim)?;
-    let columns = |h: &morph_dynamics::dynamics::history::TimeHistory| -> Result<[Vec<f64>; 4]> {
+    let in_the_loop = fly(&|x, law| Ok(scenario::fly(&loop_aircraft, x, law, &scenario, &names)?), &loop_trim)?;
+    let unsteady = if duration <= UNSTEADY_FLIGHTS_UP_TO {
+        // From the lattice in the loop's trim: the coupled model adds nothing in steady flight.
+        let x = &loop_trim.state;
+        let velocity = Vector3::new(x[0], x[1], x[2]);
+        let density = isa(file.cruise.altitude)?.density;
+        let start =
+            AeroInput::from_velocity(&velocity, Vector3::zeros(), density, loop_trim.controls, morphing.at(0.0))?;
+        let aero = UnsteadyInTheLoop::new(file, morphing, LoopOptions::default(), CouplingOptions::default(), &start)?;
+        let aircraft = definition::aircraft(file, morphing, aero)?;
+        Some(fly(&|x, law| Ok(scenario::fly(&aircraft, x, law, &scenario, &names)?), &loop_trim)?)
+    } else {
+        None
+    };
+    let columns = |h: &History| -> Result<[Vec<f64>; 4]> {
         let c = |n: &str| h.channel(n).ok_or_else(|| format!("no channel {n}"));
         Ok([c("t_s")?, c("h_m")?, c("theta_rad")?, c("alpha_rad")?])
     };
-    let ([t, h1, th1, a1], [_, h2, th2, a2]) = (columns(&on_tables)?, columns(&in_the_loop)?);
-    Ok((0..t.len())
-        .map(|i| {
-            (
-                t[i],
-                h1[i] - h1[0],
-                th1[i].to_degrees(),
-                a1[i].to_degrees(),
-                h2[i] - h2[0],
-                th2[i].to_degrees(),
-                a2[i].to_degrees(),
-            )
+    let sample = |c: &[Vec<f64>; 4], i: usize| [c[1][i] - c[1][0], c[2][i].to_degrees(), c[3][i].to_degrees()];
+    let (tables, looped) = (columns(&on_tables)?, columns(&in_the_loop)?);
+    let unsteady = unsteady.as_ref().map(columns).transpose()?;
+    Ok((0..tables[0].len())
+        .map(|i| FlightRow {
+            t: tables[0][i],
+            tables: sample(&tables, i),
+            in_the_loop: sample(&looped, i),
+            unsteady: unsteady.as_ref().map(|u| sample(u, i)),
         })
         .collect())
 }
 
 fn write_flights(path: &Path, rows: &[FlightRow]) -> Result<()> {
-    let mut csv =
-        String::from("t_s,dh_tables_m,theta_tables_deg,alpha_tables_deg,dh_loop_m,theta_loop_deg,alpha_loop_deg\n");
+    let mut csv = String::from(
+        "t_s,dh_tables_m,theta_tables_deg,alpha_tables_deg,dh_loop_m,theta_loop_deg,alpha_loop_deg,\
+         dh_unsteady_m,theta_unsteady_deg,alpha_unsteady_deg\n",
+    );
     for r in rows {
-        let _ = writeln!(csv, "{:.2},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5}", r.0, r.1, r.2, r.3, r.4, r.5, r.6);
+        let _ = write!(csv, "{:.2}", r.t);
+        for v in r.tables.iter().chain(&r.in_the_loop) {
+            let _ = write!(csv, ",{v:.5}");
+        }
+        match r.unsteady {
+            Some(u) => {
+                for v in u {
+                    let _ = write!(csv, ",{v:.5}");
+                }
+            }
+            None => csv.push_str(",,,"),
+        }
+        csv.push('\n');
     }
     Ok(std::fs::write(path, csv)?)
 }

@@ -31,6 +31,7 @@ pub use nalgebra;
 
 pub mod avl_names;
 pub mod biot_savart;
+pub mod coupled;
 pub mod database;
 pub mod error;
 pub mod flight;

@@ -275,8 +275,8 @@ pub struct VortexLattice {
     system: System,
     leg_forces: bool,
     /// The velocity of every horseshoe at each force point of [`VortexLattice::force_targets`]
-    /// (x, y and z parts: targets × horseshoes), when the options keep it.
-    force_influence: Option<[Mat<f64>; 3]>,
+    /// (x, y and z parts, a target's horseshoes after another's), when the options keep it.
+    force_influence: Option<[Vec<f64>; 3]>,
 }
 
 /// The solution for one flow condition.
@@ -708,14 +708,18 @@ impl VortexLattice {
             mirror.filter(|m| m.image[j] != j).map(|_| sums.iter().map(|v| reflect(*v)).collect())
         };
         if let Some(stored) = &self.force_influence {
-            // The sums are the stored influence times the strengths: three matrix products.
-            let strengths = Mat::from_fn(n, width, |i, c| weights[i * width + c]);
-            let [x, y, z] = stored.each_ref().map(|w| w * &strengths);
+            // The sums are the stored influence times the strengths: for each target and column,
+            // three dot products over the horseshoes (a product too thin for a packed matrix kernel).
+            let strengths: Vec<Vec<f64>> =
+                (0..width).map(|c| (0..n).map(|i| weights[i * width + c]).collect()).collect();
+            let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(a, b)| a * b).sum::<f64>();
             let evaluated = targets
                 .iter()
                 .enumerate()
                 .map(|(a, &j)| {
-                    let sums: Velocities = (0..width).map(|c| Vector3::new(x[(a, c)], y[(a, c)], z[(a, c)])).collect();
+                    let [x, y, z] = stored.each_ref().map(|w| &w[a * n..(a + 1) * n]);
+                    let sums: Velocities =
+                        strengths.iter().map(|g| Vector3::new(dot(x, g), dot(y, g), dot(z, g))).collect();
                     let (direct, image) = sums.split_at(k);
                     (j, direct.to_vec(), image_of(j, image))
                 })
@@ -789,11 +793,11 @@ impl VortexLattice {
     }
 
     /// The velocity of every horseshoe (unit strength) at each of [`VortexLattice::force_targets`]'s
-    /// force points: its x, y and z parts, targets × horseshoes.
-    fn force_influence(&self) -> [Mat<f64>; 3] {
+    /// force points: its x, y and z parts, a target's horseshoes after another's.
+    fn force_influence(&self) -> [Vec<f64>; 3] {
         let (n, panels) = (self.len(), &self.lattice.panels);
         let targets = self.force_targets();
-        let rows: Vec<Vec<Vector3<f64>>> = targets
+        let blocks: Vec<Vec<Vector3<f64>>> = targets
             .par_chunks(LANES)
             .map_init(Scratch::default, |scratch, chunk| {
                 let mids: Vec<Vector3<f64>> = chunk.iter().map(|&j| panels[j].force_point).collect();
@@ -811,8 +815,8 @@ impl VortexLattice {
                 block
             })
             .collect();
-        let rows = rows.concat();
-        std::array::from_fn(|axis| Mat::from_fn(targets.len(), n, |a, i| rows[a * n + i][axis]))
+        // Each block holds its targets' horseshoes one target after another, as the result does.
+        std::array::from_fn(|axis| blocks.iter().flatten().map(|v| v[axis]).collect())
     }
 
     fn strip_loads(&self, forces: &[Vector3<f64>], flow: &FlowCondition) -> Vec<StripLoad> {

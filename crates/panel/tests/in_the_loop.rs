@@ -142,3 +142,61 @@ fn bad_models_are_refused() {
     // The default aircraft has an elevator only.
     assert_eq!(model.channels().collect::<Vec<_>>(), ["elevator", "", ""]);
 }
+
+mod coupled {
+    use super::*;
+    use morph_panel::coupled::{CouplingOptions, UnsteadyInTheLoop};
+
+    fn options() -> CouplingOptions {
+        CouplingOptions { wake_rows: 20, step: 0.04, ..CouplingOptions::default() }
+    }
+
+    /// A start in steady flight stays steady: the increment is zero at the start and stays within
+    /// 1e-5 of it while nothing moves (the wake kept is converged).
+    #[test]
+    fn steady_flight_gets_no_increment() {
+        let file = AircraftDefinition::thesis_mav();
+        let morphing = fixed([0.2, 0.4]);
+        let start = input(0.045, 0.0, -0.01, &morphing, 0.0);
+        let model = UnsteadyInTheLoop::new(&file, morphing, LoopOptions::default(), options(), &start).unwrap();
+        assert_eq!(model.loads(&start).unwrap(), model.quasi_steady().loads(&start).unwrap());
+        for k in 1..=10 {
+            let later = input(0.045, 0.0, -0.01, &morphing, 0.04 * f64::from(k));
+            model.loads(&later).unwrap();
+        }
+        let (increment, rings, wake_rings) = model.increment();
+        assert!(increment.iter().all(|c| c.abs() < 1e-5), "{increment:?}");
+        assert_eq!((rings, wake_rings), (256, 20 * 32));
+    }
+
+    /// Sweeping back, the wing lifts less than the quasi-steady lattice of the same instant with
+    /// its surfaces' velocities: the wake's own share of the lag the morph-rate study finds (a few
+    /// thousandths of a second beside the surfaces' velocity's 0.035 s for the default aircraft).
+    #[test]
+    fn a_fast_sweep_back_lifts_less_than_quasi_steady() {
+        let file = AircraftDefinition::thesis_mav();
+        let morphing = Morphing::from([Schedule::ramp(0.0, 0.5, 0.2, 0.7).unwrap(), Schedule::constant(0.0).unwrap()]);
+        let start = input(0.045, 0.0, 0.0, &morphing, 0.0);
+        let model = UnsteadyInTheLoop::new(&file, morphing, LoopOptions::default(), options(), &start).unwrap();
+        let mid = input(0.045, 0.0, 0.0, &morphing, 0.48);
+        for k in 1..=12 {
+            model.loads(&input(0.045, 0.0, 0.0, &morphing, 0.04 * f64::from(k))).unwrap();
+        }
+        let (increment, ..) = model.increment();
+        assert!(increment[0] < -1e-4 && increment[0] > -1e-3, "{increment:?}");
+        assert!(model.loads(&mid).unwrap().force.z > model.quasi_steady().loads(&mid).unwrap().force.z);
+    }
+
+    #[test]
+    fn bad_couplings_are_refused() {
+        let file = AircraftDefinition::thesis_mav();
+        let morphing = fixed([0.0, 0.0]);
+        let start = input(0.04, 0.0, 0.0, &morphing, 0.0);
+        let bad =
+            |o: CouplingOptions| UnsteadyInTheLoop::new(&file, morphing, LoopOptions::default(), o, &start).is_err();
+        assert!(bad(CouplingOptions { step: 0.0, ..options() }));
+        assert!(bad(CouplingOptions { settle: f64::NAN, ..options() }));
+        assert!(bad(CouplingOptions { wake_rows: 0, ..options() }));
+        assert!(bad(CouplingOptions { surfaces: vec!["canard".into()], ..options() }));
+    }
+}

@@ -44,7 +44,7 @@ mod sheet;
 pub mod theory;
 
 pub use grid::SurfaceGrid;
-pub use morphing::{grids_of, MorphingMotion};
+pub use morphing::{grids_of, FlownMotion, MorphingMotion};
 pub use motion::{Motion, RigidMotion, SurfaceState};
 
 use crate::error::{PanelError, Result};

@@ -58,14 +58,9 @@ impl MorphingMotion {
         grids_of(&Lattice::with_placement(&chosen, VortexPlacement::MeanSurface)?)
     }
 
-    /// The rotation to the set attitude, about the pivot.
-    fn place(&self, p: &Vector3<f64>) -> Vector3<f64> {
-        self.pivot + Rotation3::from_axis_angle(&Vector3::y_axis(), self.alpha) * (p - self.pivot)
-    }
-}
-
-impl Motion for MorphingMotion {
-    fn surfaces(&self, t: f64) -> Result<Vec<SurfaceState>> {
+    /// The surfaces at the shape of time `t`, turned nose up by `alpha` about the pivot and
+    /// pitching at `pitch_rate`, rad/s, about it.
+    pub(crate) fn states(&self, t: f64, alpha: f64, pitch_rate: f64) -> Result<Vec<SurfaceState>> {
         let state = self.morphing.at(t);
         let p = state.values();
         let rates: Vec<f64> = (0..p.len()).map(|k| self.morphing.sample(k, t).map_or(0.0, |s| s.rate)).collect();
@@ -75,21 +70,85 @@ impl Motion for MorphingMotion {
         let now = self.grids(p)?;
         let (before, after) =
             if moving { (self.grids(&shifted(-1.0))?, self.grids(&shifted(1.0))?) } else { (now.clone(), now.clone()) };
-        let turn = Rotation3::from_axis_angle(&Vector3::y_axis(), self.alpha);
+        let turn = Rotation3::from_axis_angle(&Vector3::y_axis(), alpha);
+        let rotation = Vector3::new(0.0, pitch_rate, 0.0);
         now.iter()
             .zip(before.iter().zip(&after))
             .map(|(grid, (b, a))| {
-                let points = grid.points().iter().map(|x| self.place(x)).collect();
-                let velocities =
-                    b.points().iter().zip(a.points()).map(|(b, a)| turn * ((a - b) / (2.0 * MOTION_STEP))).collect();
+                let arms: Vec<Vector3<f64>> = grid.points().iter().map(|x| turn * (x - self.pivot)).collect();
+                let points = arms.iter().map(|arm| self.pivot + arm).collect();
+                let velocities = b
+                    .points()
+                    .iter()
+                    .zip(a.points())
+                    .zip(&arms)
+                    .map(|((b, a), arm)| turn * ((a - b) / (2.0 * MOTION_STEP)) + rotation.cross(arm))
+                    .collect();
                 Ok(SurfaceState { grid: grid.with_points(points)?, velocities })
             })
             .collect()
     }
 
-    fn reference_point(&self, t: f64) -> Vector3<f64> {
+    /// The centre of gravity of the shape of time `t`, turned by `alpha` about the pivot.
+    pub(crate) fn centre_of_gravity(&self, t: f64, alpha: f64) -> Vector3<f64> {
         let cg = self.definition.centre_of_gravity(self.morphing.at(t).values()).unwrap_or(self.pivot);
-        self.place(&cg)
+        self.pivot + Rotation3::from_axis_angle(&Vector3::y_axis(), alpha) * (cg - self.pivot)
+    }
+}
+
+impl Motion for MorphingMotion {
+    fn surfaces(&self, t: f64) -> Result<Vec<SurfaceState>> {
+        self.states(t, self.alpha, 0.0)
+    }
+
+    fn reference_point(&self, t: f64) -> Vector3<f64> {
+        self.centre_of_gravity(t, self.alpha)
+    }
+}
+
+/// A [`MorphingMotion`] whose attitude follows a flight: the angle of attack and pitch rate set
+/// before each step ([`FlownMotion::set`]), and the motion's clock `lead` seconds ahead of the
+/// flight's (the unsteady lattice starts at its own time 0, before the flight, to shed its wake).
+#[derive(Debug)]
+pub struct FlownMotion {
+    shape: MorphingMotion,
+    lead: f64,
+    attitude: std::sync::Mutex<(f64, f64)>,
+}
+
+impl FlownMotion {
+    /// `shape`'s surfaces at its angle of attack, not pitching, the clock `lead` seconds ahead.
+    pub fn new(shape: MorphingMotion, lead: f64) -> Self {
+        let alpha = shape.alpha;
+        Self { shape, lead, attitude: std::sync::Mutex::new((alpha, 0.0)) }
+    }
+
+    /// Sets the angle of attack and the pitch rate, rad and rad/s, for the steps to come.
+    pub fn set(&self, alpha: f64, pitch_rate: f64) {
+        if let Ok(mut a) = self.attitude.lock() {
+            *a = (alpha, pitch_rate);
+        }
+    }
+
+    /// The angle of attack and pitch rate in force.
+    pub fn attitude(&self) -> (f64, f64) {
+        self.attitude.lock().map_or((self.shape.alpha, 0.0), |a| *a)
+    }
+
+    /// The flight time of the motion's time `t`.
+    pub fn flight_time(&self, t: f64) -> f64 {
+        t - self.lead
+    }
+}
+
+impl Motion for FlownMotion {
+    fn surfaces(&self, t: f64) -> Result<Vec<SurfaceState>> {
+        let (alpha, q) = self.attitude();
+        self.shape.states(self.flight_time(t), alpha, q)
+    }
+
+    fn reference_point(&self, t: f64) -> Vector3<f64> {
+        self.shape.centre_of_gravity(self.flight_time(t), self.attitude().0)
     }
 }
 

@@ -1,0 +1,208 @@
+//! Free flight with the unsteady vortex lattice: the lattice in the loop
+//! ([`LatticeInTheLoop`]) with the unsteady lattice's departure from it added, for the surfaces
+//! that shed a wake.
+//!
+//! The unsteady lattice ([`crate::unsteady`]) of the chosen surfaces (the wing, say) flies the
+//! aircraft's angle of attack, pitch rate and morph ([`FlownMotion`]). At every one of its steps it
+//! is set to the flight's state at that instant and advanced (explicit coupling), and the
+//! difference between its coefficients and the steady lattice's of the same surfaces at the same
+//! instant (same rings, same core, same surface velocities) is held as an increment until the
+//! next step. The aircraft's loads are the lattice in the loop's plus that increment: what the
+//! shed wake adds to the quasi-steady aircraft, and nothing where the flow is steady.
+//!
+//! - Before the flight the unsteady lattice sheds its wake for `settle` seconds at the start's
+//!   attitude; the small static difference left then (the converged wake against the steady
+//!   lattice's straight legs) is taken as zero, so a trimmed start stays trimmed.
+//! - **Step-size limit**: the increment lags the state by one step, so the step must be short
+//!   against the fastest mode it affects: at most a tenth of $1/\omega$ of the short period
+//!   ([`CouplingOptions::step`], 0.02 s by default, against the default aircraft's short period of
+//!   about 0.2 s per radian).
+//! - The unsteady lattice holds the start's airspeed; the increments are coefficients, applied at
+//!   each evaluation's dynamic pressure. The wake is convected straight aft in the air frame (small
+//!   disturbances of the flight path).
+
+use crate::error::{PanelError, Result};
+use crate::flow::FlowCondition;
+use crate::in_the_loop::{LatticeInTheLoop, LoopOptions};
+use crate::loads::Coefficients;
+use crate::surface_motion::SurfaceMotion;
+use crate::unsteady::{FlownMotion, MorphingMotion, UnsteadyLattice, UvlmOptions};
+use crate::vortex_lattice::{VlmOptions, VortexCore, VortexLattice};
+use morph_dynamics_core::aero::{loads_from_coefficients, AeroInput, AeroLoads, AeroModel};
+use morph_dynamics_core::morph::Morphing;
+use morph_dynamics_core::DynamicsError;
+use morph_geometry::definition::AircraftDefinition;
+use morph_geometry::{Lattice, Reference, VortexPlacement};
+use nalgebra::Vector3;
+use std::sync::Mutex;
+
+/// How the unsteady lattice is coupled.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CouplingOptions {
+    /// The definition's surfaces that shed a wake (all for none).
+    pub surfaces: Vec<String>,
+    /// The unsteady lattice's step and the coupling's, s.
+    pub step: f64,
+    /// Wake rows kept behind each surface.
+    pub wake_rows: usize,
+    /// Time the wake is shed before the flight starts, s.
+    pub settle: f64,
+    /// The segments' core, as a share of the reference chord.
+    pub core: f64,
+}
+
+impl Default for CouplingOptions {
+    /// The wing alone, a 0.02 s step, 40 wake rows, a second to settle, the steady lattice's core.
+    fn default() -> Self {
+        Self { surfaces: vec!["wing".into()], step: 0.02, wake_rows: 40, settle: 1.0, core: 1e-4 }
+    }
+}
+
+/// The unsteady lattice, the time of its next step (flight time), and the increment in force.
+#[derive(Debug)]
+struct Coupling {
+    wake: UnsteadyLattice<FlownMotion>,
+    next: f64,
+    increment: [f64; 6],
+    offset: [f64; 6],
+}
+
+/// The lattice in the loop with the unsteady lattice's increment (see the [module](self)).
+#[derive(Debug)]
+pub struct UnsteadyInTheLoop {
+    quasi: LatticeInTheLoop,
+    definition: AircraftDefinition,
+    morphing: Morphing,
+    options: CouplingOptions,
+    airspeed: f64,
+    density: f64,
+    reference: Reference,
+    coupling: Mutex<Coupling>,
+}
+
+impl UnsteadyInTheLoop {
+    /// The model of `definition` under `morphing` (the lattice in the loop with `options`), its
+    /// unsteady lattice started at the flow of `start` (its time, airspeed, angle of attack and
+    /// density: the trim the flight starts from) with `coupling`.
+    pub fn new(
+        definition: &AircraftDefinition,
+        morphing: Morphing,
+        options: LoopOptions,
+        coupling: CouplingOptions,
+        start: &AeroInput,
+    ) -> Result<Self> {
+        let quasi = LatticeInTheLoop::new(definition, morphing, options)?;
+        if !(coupling.step.is_finite() && coupling.step > 0.0) {
+            return Err(PanelError::Flow { name: "coupling step", value: coupling.step, valid: "finite and > 0" });
+        }
+        if !(coupling.settle.is_finite() && coupling.settle >= 0.0) || coupling.wake_rows == 0 {
+            return Err(PanelError::Flow {
+                name: "settling time",
+                value: coupling.settle,
+                valid: "finite and ≥ 0, with wake rows",
+            });
+        }
+        let names: Vec<&str> = coupling.surfaces.iter().map(String::as_str).collect();
+        let shape = MorphingMotion::new(definition, morphing, &names, start.alpha)?;
+        let p0 = morphing.at(start.time);
+        let [area, chord, span] = definition.reference_at(p0.values())?;
+        let reference = Reference { area, chord, span, point: definition.centre_of_gravity(p0.values())? };
+        // The unsteady lattice's clock leads the flight's by the settling time, a whole number of
+        // steps so that its steps fall on the flight's.
+        let settle = (coupling.settle / coupling.step).round() * coupling.step;
+        let lead = settle - start.time;
+        let uvlm = UvlmOptions::new(start.airspeed)
+            .with_density(start.density)
+            .with_step(coupling.step)
+            .with_max_wake_rows(coupling.wake_rows)
+            .with_core(coupling.core);
+        let mut wake = UnsteadyLattice::new(FlownMotion::new(shape, lead), reference, uvlm)?;
+        let settled = wake.run_for(settle)?;
+        let model = Self {
+            quasi,
+            definition: definition.clone(),
+            morphing,
+            options: coupling,
+            airspeed: start.airspeed,
+            density: start.density,
+            reference,
+            coupling: Mutex::new(Coupling { wake, next: start.time, increment: [0.0; 6], offset: [0.0; 6] }),
+        };
+        let last = settled.last().map(|l| l.loads.coefficients);
+        let mut c = model.coupling.lock().map_err(|_| PanelError::Motion("the coupling was poisoned"))?;
+        if let Some(last) = last {
+            c.offset = model.departure(&last, start.time, start.alpha, 0.0)?;
+        }
+        c.next = start.time + model.options.step;
+        drop(c);
+        Ok(model)
+    }
+
+    /// The lattice in the loop underneath.
+    pub fn quasi_steady(&self) -> &LatticeInTheLoop {
+        &self.quasi
+    }
+
+    /// The increment in force (CL, CD, CY, Cl, Cm, Cn on the start's reference), and the unsteady
+    /// lattice's rings and wake rings.
+    pub fn increment(&self) -> ([f64; 6], usize, usize) {
+        self.coupling.lock().map_or(([0.0; 6], 0, 0), |c| (c.increment, c.wake.rings(), c.wake.wake_rings()))
+    }
+
+    /// The unsteady lattice's coefficients less the steady lattice's of the same surfaces at flight
+    /// time `t`, angle of attack `alpha` and pitch rate `q`.
+    fn departure(&self, unsteady: &Coefficients, t: f64, alpha: f64, q: f64) -> Result<[f64; 6]> {
+        let p = self.morphing.at(t);
+        let p = p.values();
+        let cg = self.definition.centre_of_gravity(p)?;
+        let lattice_at = |values: &[f64]| -> Result<Lattice> {
+            let g = self.definition.geometry(values, cg)?;
+            let chosen: Vec<_> = g
+                .surfaces
+                .into_iter()
+                .filter(|s| self.options.surfaces.is_empty() || self.options.surfaces.contains(&s.wing.name))
+                .collect();
+            Ok(Lattice::with_placement(&chosen, VortexPlacement::MeanSurface)?)
+        };
+        let rates: Vec<f64> = (0..p.len()).map(|k| self.morphing.sample(k, t).map_or(0.0, |s| s.rate)).collect();
+        let h = 1e-3;
+        let shifted = |sign: f64| -> Vec<f64> { p.iter().zip(&rates).map(|(v, r)| v + sign * r * h).collect() };
+        let motion = SurfaceMotion::between(&lattice_at(&shifted(-1.0))?, &lattice_at(&shifted(1.0))?, 2.0 * h)?;
+        let options = VlmOptions::default().with_core(VortexCore::Uniform(self.options.core));
+        let steady = VortexLattice::new(lattice_at(p)?, Reference { point: cg, ..self.reference }, options)?;
+        let flow = FlowCondition {
+            rates: Vector3::new(0.0, q, 0.0),
+            density: self.density,
+            ..FlowCondition::new(self.airspeed, alpha)
+        };
+        let s = steady.solve_moving(&flow, &motion)?.total.coefficients;
+        let u = unsteady;
+        Ok([u.lift - s.lift, u.drag - s.drag, u.side - s.side, u.roll - s.roll, u.pitch - s.pitch, u.yaw - s.yaw])
+    }
+
+    /// Advances the unsteady lattice through every step due by `input`'s time, at its flow.
+    fn catch_up(&self, input: &AeroInput) -> Result<[f64; 6]> {
+        let mut c = self.coupling.lock().map_err(|_| PanelError::Motion("the coupling was poisoned"))?;
+        while input.time >= c.next - 1e-9 * self.options.step {
+            let t = c.next;
+            c.wake.motion().set(input.alpha, input.rates.y);
+            let loads = c.wake.advance()?;
+            let d = self.departure(&loads.loads.coefficients, t, input.alpha, input.rates.y)?;
+            let offset = c.offset;
+            c.increment = std::array::from_fn(|k| d[k] - offset[k]);
+            c.next = t + self.options.step;
+        }
+        Ok(c.increment)
+    }
+}
+
+impl AeroModel for UnsteadyInTheLoop {
+    /// The lattice in the loop's loads plus the unsteady increment of the last step due.
+    fn loads(&self, input: &AeroInput) -> morph_dynamics_core::Result<AeroLoads> {
+        let quasi = self.quasi.loads(input)?;
+        let increment = self.catch_up(input).map_err(|e| DynamicsError::Aerodynamics(e.to_string()))?;
+        let r = &self.reference;
+        let extra = loads_from_coefficients(input, [r.area, r.chord, r.span], increment);
+        Ok(AeroLoads { force: quasi.force + extra.force, moment: quasi.moment + extra.moment })
+    }
+}
