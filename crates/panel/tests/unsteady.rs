@@ -235,3 +235,28 @@ proptest::proptest! {
         }
     }
 }
+
+/// A pitching wing symmetric about y = 0 evaluates its wake at half the targets and mirrors the
+/// rest; the same wing moved a micrometre sideways (no longer symmetric, every target evaluated)
+/// gives the same loads to 1e-6.
+#[test]
+fn the_mirrored_wake_evaluation_equals_the_direct_one() {
+    let run = |dy: f64| {
+        let grid = SurfaceGrid::rectangular(4.0, 1.0, 3, 8).unwrap();
+        let points = grid.points().iter().map(|p| p + Vector3::new(0.0, dy, 0.0)).collect();
+        let quarter = Vector3::new(0.25, dy, 0.0);
+        let motion = RigidMotion::new(vec![grid.with_points(points).unwrap()], 0.05, quarter, quarter)
+            .unwrap()
+            .with_pitch(0.03, 4.0)
+            .unwrap();
+        let mut w = UnsteadyLattice::new(motion, reference(4.0), UvlmOptions::new(10.0)).unwrap();
+        w.run_for(1.0).unwrap()
+    };
+    let (symmetric, shifted) = (run(0.0), run(1e-6));
+    for (a, b) in symmetric.iter().zip(&shifted) {
+        let (a, b) = (&a.loads.coefficients, &b.loads.coefficients);
+        approx::assert_relative_eq!(a.lift, b.lift, max_relative = 1e-6, epsilon = 1e-9);
+        approx::assert_relative_eq!(a.pitch, b.pitch, max_relative = 1e-6, epsilon = 1e-9);
+        assert!(a.side.abs() < 1e-12 && a.roll.abs() < 1e-12, "{a:?}");
+    }
+}

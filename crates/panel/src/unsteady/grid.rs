@@ -138,10 +138,6 @@ impl Rings {
         self.chordwise * self.spanwise
     }
 
-    pub fn corner(&self, i: usize, j: usize) -> Vector3<f64> {
-        self.corners[i * (self.spanwise + 1) + j]
-    }
-
     /// The ring corners of the trailing edge, where the wake starts.
     pub fn trailing_edge(&self) -> &[Vector3<f64>] {
         &self.corners[self.chordwise * (self.spanwise + 1)..]
@@ -184,8 +180,8 @@ mod tests {
     fn rectangular_rings_sit_a_quarter_panel_aft() {
         let grid = SurfaceGrid::rectangular(4.0, 1.0, 4, 8).unwrap();
         let rings = Rings::new(&grid, &vec![Vector3::zeros(); grid.points().len()]).unwrap();
-        assert!((rings.corner(0, 0).x - 0.0625).abs() < 1e-15);
-        assert!((rings.corner(4, 0).x - 1.0625).abs() < 1e-15);
+        assert!((rings.corners[0].x - 0.0625).abs() < 1e-15);
+        assert!((rings.corners[4 * (rings.spanwise + 1)].x - 1.0625).abs() < 1e-15);
         assert!((rings.control[0].x - 0.1875).abs() < 1e-15);
         assert!((rings.normals[5].z - 1.0).abs() < 1e-15);
         assert!((rings.areas.iter().sum::<f64>() - 4.0).abs() < 1e-12);

@@ -47,6 +47,7 @@ pub use grid::SurfaceGrid;
 pub use morphing::{grids_of, FlownMotion, MorphingMotion};
 pub use motion::{Motion, RigidMotion, SurfaceState};
 
+use crate::biot_savart::{reciprocal, segment_relative};
 use crate::error::{PanelError, Result};
 use crate::flow::FlowCondition;
 use crate::linear::{check_memory, DenseLu, DEFAULT_MEMORY_LIMIT};
@@ -172,6 +173,44 @@ pub struct UnsteadyLoads {
 struct Wake {
     rows: VecDeque<Vec<Vector3<f64>>>,
     strengths: VecDeque<Vec<f64>>,
+}
+
+impl Wake {
+    /// Whether the wake is its own mirror image about y = 0, vertices within `tolerance` and
+    /// strengths within 1e-12 of the largest: each row runs from one tip to the other.
+    fn is_symmetric(&self, tolerance: f64) -> bool {
+        let largest = self.strengths.iter().flatten().fold(0.0f64, |m, g| m.max(g.abs()));
+        self.rows.iter().all(|row| {
+            row.iter().zip(row.iter().rev()).all(|(a, b)| {
+                (a.x - b.x).abs() <= tolerance && (a.y + b.y).abs() <= tolerance && (a.z - b.z).abs() <= tolerance
+            })
+        }) && self
+            .strengths
+            .iter()
+            .all(|row| row.iter().zip(row.iter().rev()).all(|(a, b)| (a - b).abs() <= 1e-12 * largest))
+    }
+}
+
+/// For each target on the left (y < 0) whose mirror image is a target on the right, that target;
+/// `None` for every other (matched within `tolerance`).
+fn mirror_partners(targets: &[Vector3<f64>], tolerance: f64) -> Vec<Option<usize>> {
+    // Right-hand targets by position along x, so that a left target's partner is found by a
+    // binary search and a short scan.
+    let mut right: Vec<usize> = (0..targets.len()).filter(|&i| targets[i].y > tolerance).collect();
+    right.sort_by(|&a, &b| targets[a].x.total_cmp(&targets[b].x));
+    (0..targets.len())
+        .map(|i| {
+            let t = targets[i];
+            if t.y >= -tolerance {
+                return None;
+            }
+            let from = right.partition_point(|&r| targets[r].x < t.x - tolerance);
+            right[from..].iter().take_while(|&&r| targets[r].x <= t.x + tolerance).copied().find(|&r| {
+                let p = targets[r];
+                (p.y + t.y).abs() <= tolerance && (p.z - t.z).abs() <= tolerance
+            })
+        })
+        .collect()
 }
 
 /// The wake rings' influences, kept while the surfaces stand still and the wake is prescribed
@@ -450,20 +489,47 @@ impl<M: Motion> UnsteadyLattice<M> {
             let rows: Vec<&[Vector3<f64>]> = wake.rows.iter().map(|r| r.as_slice()).collect();
             sheet.add(&rows, |r, j| if r == 0 { 0.0 } else { wake.strengths[r][j] }, &[]);
         }
-        sheet.velocities(targets, core2)
+        // A wake symmetric about y = 0 induces at a target's mirror image the mirror image of its
+        // velocity there: the targets on the left with a partner on the right are not evaluated.
+        let scale = 1e-9 * self.reference.span.max(self.reference.chord);
+        if !self.wakes.iter().all(|w| w.is_symmetric(scale)) {
+            return sheet.velocities(targets, core2);
+        }
+        let partners = mirror_partners(targets, scale);
+        let evaluated: Vec<usize> = (0..targets.len()).filter(|&i| partners[i].is_none()).collect();
+        let points: Vec<Vector3<f64>> = evaluated.iter().map(|&i| targets[i]).collect();
+        let mut out = vec![Vector3::zeros(); targets.len()];
+        for (&i, v) in evaluated.iter().zip(sheet.velocities(&points, core2)) {
+            out[i] = v;
+        }
+        for (i, partner) in partners.iter().enumerate() {
+            if let Some(p) = partner {
+                let v = out[*p];
+                out[i] = Vector3::new(v.x, -v.y, v.z);
+            }
+        }
+        out
     }
 
     fn influence_matrix(&self, control: &[Vector3<f64>], normals: &[Vector3<f64>], core2: f64) -> Mat<f64> {
-        // Every ring's corners; a trailing-edge ring joins the newest wake ring behind it.
-        let mut rings: Vec<Vec<[Vector3<f64>; 4]>> = Vec::with_capacity(control.len());
+        // Every ring's corners, as indices into one table of vertices (a vertex is shared by up
+        // to four rings, and its distance to a control point is taken once); a trailing-edge ring
+        // joins the newest wake ring behind it.
+        let mut vertices: Vec<Vector3<f64>> = Vec::new();
+        let mut rings: Vec<Vec<[usize; 4]>> = Vec::with_capacity(control.len());
         for (r, wake) in self.rings.iter().zip(&self.wakes) {
+            let (base, width) = (vertices.len(), r.spanwise + 1);
+            vertices.extend_from_slice(&r.corners);
+            let shed = vertices.len();
+            vertices.extend_from_slice(&wake.rows[0]);
+            vertices.extend_from_slice(&wake.rows[1]);
+            let at = |first: usize, i: usize, j: usize| first + i * width + j;
             for i in 0..r.chordwise {
                 for j in 0..r.spanwise {
                     let mut parts =
-                        vec![[r.corner(i, j), r.corner(i, j + 1), r.corner(i + 1, j + 1), r.corner(i + 1, j)]];
+                        vec![[at(base, i, j), at(base, i, j + 1), at(base, i + 1, j + 1), at(base, i + 1, j)]];
                     if i + 1 == r.chordwise {
-                        let (w0, w1) = (&wake.rows[0], &wake.rows[1]);
-                        parts.push([w0[j], w0[j + 1], w1[j + 1], w1[j]]);
+                        parts.push([at(shed, 0, j), at(shed, 0, j + 1), at(shed, 1, j + 1), at(shed, 1, j)]);
                     }
                     rings.push(parts);
                 }
@@ -473,12 +539,24 @@ impl<M: Motion> UnsteadyLattice<M> {
         let columns: Vec<Vec<f64>> = (0..n)
             .into_par_iter()
             .map(|i| {
+                let relative: Vec<(Vector3<f64>, f64)> = vertices
+                    .iter()
+                    .map(|v| {
+                        let r = control[i] - v;
+                        (r, reciprocal(r.norm()))
+                    })
+                    .collect();
                 rings
                     .iter()
                     .map(|parts| {
                         parts
                             .iter()
-                            .map(|c| ring_velocity(&control[i], c, core2))
+                            .map(|c| {
+                                (0..4).fold(Vector3::zeros(), |sum, k| {
+                                    let (a, b) = (&relative[c[k]], &relative[c[(k + 1) % 4]]);
+                                    sum + segment_relative(&a.0, a.1, &b.0, b.1, core2)
+                                })
+                            })
                             .sum::<Vector3<f64>>()
                             .dot(&normals[i])
                     })

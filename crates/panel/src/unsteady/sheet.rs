@@ -64,7 +64,9 @@ impl Sheet {
     /// The velocity the sheet induces at each target, with squared core radius `core2`; targets
     /// go eight at a time through a branch-free kernel the compiler vectorises.
     pub fn velocities(&self, targets: &[Vector3<f64>], core2: f64) -> Vec<Vector3<f64>> {
-        let active: Vec<(u32, u32, f64)> = self.segments.iter().copied().filter(|s| s.2 != 0.0).collect();
+        // The nonzero segments, their strengths over 4π.
+        let active: Vec<(u32, u32, f64)> =
+            self.segments.iter().filter(|s| s.2 != 0.0).map(|&(a, b, g)| (a, b, g * FOUR_PI_INV)).collect();
         targets
             .par_chunks(LANES * 4)
             .flat_map_iter(|chunk| {
@@ -94,7 +96,7 @@ impl Sheet {
                             let dot = dx * (x1 * i1 - x2 * i2) + dy * (y1 * i1 - y2 * i2) + dz * (z1 * i1 - z2 * i2);
                             // A target on the segment's line or at an end gets nothing from it.
                             let k = if denominator > 0.0 && i1 > 0.0 && i2 > 0.0 {
-                                strength * FOUR_PI_INV * dot / denominator
+                                strength * dot / denominator
                             } else {
                                 0.0
                             };
