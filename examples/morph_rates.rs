@@ -22,24 +22,26 @@
 //! Writes `coefficients_<morph>_T<s>.csv` (t_s, morph_fraction, CL and Cm from the tables, the
 //! lattice in the loop, and the wing's frozen, moving and unsteady lattices),
 //! `flight_<morph>_T<s>.csv` (t_s, then altitude change, pitch and angle of attack on the tables,
-//! in the loop and coupled: `dh_tables_m,theta_tables_deg,alpha_tables_deg,dh_loop_m,…,
-//! dh_unsteady_m,theta_unsteady_deg,alpha_unsteady_deg`, the last three empty where not flown),
+//! in the loop, on the lagged tables and coupled: `dh_tables_m,theta_tables_deg,alpha_tables_deg,
+//! dh_loop_m,…,dh_lagged_m,…,dh_unsteady_m,theta_unsteady_deg,alpha_unsteady_deg`, the last three
+//! empty where not flown),
 //! `transient_fit.csv` (per morph and duration: reduced frequency, the lags τ of CL and Cm, the
-//! largest departures from quasi-steady as a share of the morph's change, and the flights'
-//! largest differences), and `wing_lift_<morph>.png`, `altitude_<morph>.png`.
+//! largest departures from quasi-steady as a share of the morph's change, the flights' largest
+//! differences, and how far the tables' flight moves with the lags put back by
+//! `dynamics::lag::MorphLag`), and `wing_lift_<morph>.png`, `altitude_<morph>.png`.
 
 mod common;
 
-use common::{line_plot, output_folder, Series};
+use common::{line_plot, output_folder, thesis_morph, Series};
 use morph_dynamics::control::trim::{trim, Trim, TrimBounds, TrimTarget};
 use morph_dynamics::dynamics::aero::{AeroInput, AeroModel, TableAero};
 use morph_dynamics::dynamics::aircraft::{Aircraft, State};
 use morph_dynamics::dynamics::atmosphere::isa;
 use morph_dynamics::dynamics::builtin;
 use morph_dynamics::dynamics::definition;
+use morph_dynamics::dynamics::lag::MorphLag;
 use morph_dynamics::dynamics::morph::Morphing;
 use morph_dynamics::dynamics::scenario::{self, Scenario};
-use morph_dynamics::dynamics::schedule::Schedule;
 use morph_dynamics::geometry::definition::AircraftDefinition;
 use morph_dynamics::geometry::{Lattice, Reference, VortexPlacement};
 use morph_dynamics::nalgebra::Vector3;
@@ -89,7 +91,7 @@ fn main() -> Result<()> {
     let mut fit = String::from(
         "morph,duration_s,reduced_frequency,tau_CL_s,tau_Cm_s,tau_CL_motion_only_s,tau_Cm_motion_only_s,\
          unsteady_CL_departure_pct,unsteady_Cm_departure_pct,loop_vs_tables_CL_pct,loop_vs_tables_Cm_pct,\
-         flight_altitude_difference_m,flight_pitch_difference_deg,\
+         flight_altitude_difference_m,flight_pitch_difference_deg,lag_altitude_effect_m,lag_pitch_effect_deg,\
          unsteady_flight_altitude_difference_m,unsteady_flight_pitch_difference_deg\n",
     );
     let mut summary = String::new();
@@ -114,6 +116,8 @@ fn main() -> Result<()> {
             let most = |a: fn(&FlightRow) -> Option<f64>| flights.iter().filter_map(a).fold(0.0, f64::max);
             let dh = most(|f| Some((f.tables[0] - f.in_the_loop[0]).abs()));
             let dtheta = most(|f| Some((f.tables[1] - f.in_the_loop[1]).abs()));
+            let dh_lag = most(|f| Some((f.lagged[0] - f.tables[0]).abs()));
+            let dtheta_lag = most(|f| Some((f.lagged[1] - f.tables[1]).abs()));
             let coupled = flights.iter().all(|f| f.unsteady.is_some());
             let dh_unsteady = most(|f| f.unsteady.map(|u| (u[0] - f.in_the_loop[0]).abs()));
             let dtheta_unsteady = most(|f| f.unsteady.map(|u| (u[1] - f.in_the_loop[1]).abs()));
@@ -121,7 +125,7 @@ fn main() -> Result<()> {
                 if coupled { format!("{dh_unsteady:.4},{dtheta_unsteady:.4}") } else { String::from(",") };
             let _ = writeln!(
                 fit,
-                "{kind},{duration:.0},{k:.6},{:.5},{:.5},{:.5},{:.5},{:.3},{:.3},{:.3},{:.3},{dh:.4},{dtheta:.4},{unsteady_columns}",
+                "{kind},{duration:.0},{k:.6},{:.5},{:.5},{:.5},{:.5},{:.3},{:.3},{:.3},{:.3},{dh:.4},{dtheta:.4},{dh_lag:.4},{dtheta_lag:.4},{unsteady_columns}",
                 lags.cl,
                 lags.cm,
                 lags.cl_motion,
@@ -139,7 +143,7 @@ fn main() -> Result<()> {
             let _ = writeln!(
                 summary,
                 "{kind:>5} over {duration:>4.0} s (k = {k:.4}): tau_CL {:+.4} s, tau_Cm {:+.4} s; unsteady departs {:.2} % (CL) {:.2} % (Cm) of the change; \
-                 loop vs tables {:.2} % / {:.2} %; flights differ by {dh:.3} m, {dtheta:.3} deg{coupled_note}",
+                 loop vs tables {:.2} % / {:.2} %; flights differ by {dh:.3} m, {dtheta:.3} deg; the lag moves the tables' flight {dh_lag:.3} m, {dtheta_lag:.3} deg{coupled_note}",
                 lags.cl, lags.cm, lags.cl_departure, lags.cm_departure, loop_cl, loop_cm
             );
             let label = format!("over {duration:.0} s");
@@ -205,7 +209,7 @@ fn run_case(
     span_to: f64,
     duration: f64,
 ) -> Result<Case> {
-    let morphing = morph(sweep_to, span_to, duration)?;
+    let morphing = thesis_morph(sweep_to, span_to, MORPH_START, duration)?;
     let tables_aircraft = definition::aircraft(file, morphing, table.clone())?;
     let trimmed = trim(&tables_aircraft, target, &TrimBounds::default())?;
     let loop_aero = LatticeInTheLoop::new(file, morphing, LoopOptions::default())?;
@@ -213,19 +217,8 @@ fn run_case(
     let c = file.reference_at(&file.defaults())?[1];
     let k = std::f64::consts::PI * c / (2.0 * file.cruise.speed * duration);
     let lags = Lags::of(&rows);
-    let flights = fly_all(file, morphing, &tables_aircraft, &trimmed, duration, target)?;
+    let flights = fly_all(file, morphing, &tables_aircraft, &trimmed, duration, target, &lags)?;
     Ok(Case { kind, duration, rows, flights, lags, k })
-}
-
-fn morph(sweep_to: f64, span_to: f64, duration: f64) -> Result<Morphing> {
-    let schedule = |to: f64| {
-        if to == 0.0 {
-            Schedule::constant(0.0)
-        } else {
-            Schedule::ramp(0.0, to, MORPH_START, MORPH_START + duration)
-        }
-    };
-    Ok(Morphing::from([schedule(sweep_to)?, schedule(span_to)?]))
 }
 
 /// One sample at the fixed trim flight: [CL, Cm] from each model.
@@ -259,7 +252,7 @@ fn coefficients(
     let mut wing = UnsteadyLattice::new(motion, reference, options.with_core(CORE))?;
     let history = wing.run_for(MORPH_START + duration + 0.5)?;
     let end = MORPH_START + duration;
-    let wing_lattice = |p: &[f64], cg: Vector3<f64>| -> Result<(Lattice, Reference)> {
+    let wing_lattice = |p: &[f64], cg: Vector3<f64>| -> morph_dynamics::panel::Result<(Lattice, Reference)> {
         let g = file.geometry(p, cg)?;
         let chosen: Vec<_> = g.surfaces.into_iter().filter(|s| s.wing.name == "wing").collect();
         Ok((Lattice::with_placement(&chosen, VortexPlacement::MeanSurface)?, Reference { point: cg, ..reference }))
@@ -284,13 +277,7 @@ fn coefficients(
         let cg = file.centre_of_gravity(p)?;
         let (lattice, r) = wing_lattice(p, cg)?;
         let rates: Vec<f64> = (0..p.len()).map(|k| morphing.sample(k, t).map_or(0.0, |s| s.rate)).collect();
-        let dt = 1e-3;
-        let shifted = |sign: f64| -> Vec<f64> { p.iter().zip(&rates).map(|(v, r)| v + sign * r * dt).collect() };
-        let surface_motion = SurfaceMotion::between(
-            &wing_lattice(&shifted(-1.0), cg)?.0,
-            &wing_lattice(&shifted(1.0), cg)?.0,
-            2.0 * dt,
-        )?;
+        let surface_motion = SurfaceMotion::of_shape_change(|q| Ok(wing_lattice(q, cg)?.0), p, &rates)?;
         let steady = VortexLattice::new(lattice, r, VlmOptions::default().with_core(VortexCore::Uniform(CORE)))?;
         let flow = FlowCondition { density, ..FlowCondition::new(speed, trimmed.alpha) };
         let pair = |c: &morph_dynamics::panel::Coefficients| [c.lift, c.pitch];
@@ -399,12 +386,14 @@ fn loop_departure(rows: &[Row]) -> (f64, f64) {
     (share(0), share(1))
 }
 
-/// One flight sample: t, then (Δh, θ, α) on the tables, in the loop, and with the unsteady
-/// lattice coupled (for the fast morphs), degrees for the angles.
+/// One flight sample: t, then (Δh, θ, α) on the tables, in the loop, on the tables with the
+/// fitted lags, and with the unsteady lattice coupled (for the fast morphs), degrees for the angles.
 struct FlightRow {
     t: f64,
     tables: [f64; 3],
     in_the_loop: [f64; 3],
+    /// On the tables with the fitted lags ([`MorphLag`]).
+    lagged: [f64; 3],
     unsteady: Option<[f64; 3]>,
 }
 
@@ -418,6 +407,7 @@ fn fly_all(
     tables_trim: &Trim,
     duration: f64,
     target: &TrimTarget,
+    lags: &Lags,
 ) -> Result<Vec<FlightRow>> {
     type History = morph_dynamics::dynamics::history::TimeHistory;
     let scenario = Scenario { start: 0.0, duration: MORPH_START + duration + SETTLE, step: STEP, record_every: 10 };
@@ -427,6 +417,10 @@ fn fly_all(
         aircraft(&trimmed.state, &move |_, _| Ok(controls))
     };
     let on_tables = fly(&|x, law| Ok(scenario::fly(tables_aircraft, x, law, &scenario, &names)?), tables_trim)?;
+    // The tables with the fitted lags put back (forces at the lift's lag, moments at the moment's).
+    let lagged_aero = MorphLag::new(tables_aircraft.aero.clone(), morphing, lags.cl, lags.cm)?;
+    let lagged_aircraft = definition::aircraft(file, morphing, lagged_aero)?;
+    let lagged = fly(&|x, law| Ok(scenario::fly(&lagged_aircraft, x, law, &scenario, &names)?), tables_trim)?;
     let loop_aircraft =
         definition::aircraft(file, morphing, LatticeInTheLoop::new(file, morphing, LoopOptions::default())?)?;
     let loop_trim = trim(&loop_aircraft, target, &TrimBounds::default())?;
@@ -449,13 +443,14 @@ fn fly_all(
         Ok([c("t_s")?, c("h_m")?, c("theta_rad")?, c("alpha_rad")?])
     };
     let sample = |c: &[Vec<f64>; 4], i: usize| [c[1][i] - c[1][0], c[2][i].to_degrees(), c[3][i].to_degrees()];
-    let (tables, looped) = (columns(&on_tables)?, columns(&in_the_loop)?);
+    let (tables, looped, lagged) = (columns(&on_tables)?, columns(&in_the_loop)?, columns(&lagged)?);
     let unsteady = unsteady.as_ref().map(columns).transpose()?;
     Ok((0..tables[0].len())
         .map(|i| FlightRow {
             t: tables[0][i],
             tables: sample(&tables, i),
             in_the_loop: sample(&looped, i),
+            lagged: sample(&lagged, i),
             unsteady: unsteady.as_ref().map(|u| sample(u, i)),
         })
         .collect())
@@ -464,11 +459,11 @@ fn fly_all(
 fn write_flights(path: &Path, rows: &[FlightRow]) -> Result<()> {
     let mut csv = String::from(
         "t_s,dh_tables_m,theta_tables_deg,alpha_tables_deg,dh_loop_m,theta_loop_deg,alpha_loop_deg,\
-         dh_unsteady_m,theta_unsteady_deg,alpha_unsteady_deg\n",
+         dh_lagged_m,theta_lagged_deg,alpha_lagged_deg,dh_unsteady_m,theta_unsteady_deg,alpha_unsteady_deg\n",
     );
     for r in rows {
         let _ = write!(csv, "{:.2}", r.t);
-        for v in r.tables.iter().chain(&r.in_the_loop) {
+        for v in r.tables.iter().chain(&r.in_the_loop).chain(&r.lagged) {
             let _ = write!(csv, ",{v:.5}");
         }
         match r.unsteady {

@@ -20,7 +20,7 @@
 
 mod common;
 
-use common::{line_plot, output_folder, time_coloured_plot, Series, TimedSeries};
+use common::{line_plot, output_folder, thesis_morph, time_coloured_plot, Series, TimedSeries};
 use morph_dynamics::control::frozen::{
     along_trajectory, frozen_response, ltv_response, modes_of_sequence, rate_ratio, FrozenModes,
 };
@@ -42,7 +42,6 @@ use morph_dynamics::dynamics::integrate::{rk4, Trajectory};
 use morph_dynamics::dynamics::morph::MorphState;
 use morph_dynamics::dynamics::morph::Morphing;
 use morph_dynamics::dynamics::scenario::{self, ControlLaw, Scenario};
-use morph_dynamics::dynamics::schedule::Schedule;
 use morph_dynamics::dynamics::table::{Bounds, CoefficientTables};
 use morph_dynamics::geometry::definition::AircraftDefinition;
 use morph_dynamics::nalgebra::{Complex, DMatrix, DVector};
@@ -149,7 +148,7 @@ fn main() -> Result<()> {
         let mut histories = Vec::new();
         let mut frozen_runs = Vec::new();
         for duration in DURATIONS {
-            let morphing = morph(sweep_to, span_to, duration)?;
+            let morphing = thesis_morph(sweep_to, span_to, MORPH_START, duration)?;
             let aircraft = with_aero(&file, morphing, table.clone())?;
             let initial = trim(&aircraft, &cruise(0.0), &TrimBounds::default())?;
             let (history, run) = fly_with_states(&file, &aircraft, &initial.state, &|_, _| Ok(initial.controls))?;
@@ -204,7 +203,7 @@ fn main() -> Result<()> {
     // 4. The altitude-hold SAS, after versus during a 9 s morph, and fixed against scheduled.
     write_gain_grid(&out, &file, &table, &scheduled_sas(&file, &table, MORPH_START)?)?;
     for (kind, sweep_to, span_to) in &kinds[..2] {
-        let morphing = morph(*sweep_to, *span_to, 9.0)?;
+        let morphing = thesis_morph(*sweep_to, *span_to, MORPH_START, 9.0)?;
         let aircraft = with_aero(&file, morphing, table.clone())?;
         let end = MORPH_START + 9.0;
         let initial = trim(&aircraft, &cruise(0.0), &TrimBounds::default())?;
@@ -306,17 +305,6 @@ fn main() -> Result<()> {
 
 fn cruise(time: f64) -> TrimTarget {
     TrimTarget { airspeed: CRUISE.speed, altitude: CRUISE.altitude, flight_path_angle: 0.0, time }
-}
-
-fn morph(sweep_to: f64, span_to: f64, duration: f64) -> Result<Morphing> {
-    let schedule = |to: f64| {
-        if to == 0.0 {
-            Schedule::constant(0.0)
-        } else {
-            Schedule::ramp(0.0, to, MORPH_START, MORPH_START + duration)
-        }
-    };
-    Ok(Morphing::from([schedule(sweep_to)?, schedule(span_to)?]))
 }
 
 fn with_aero(
@@ -698,7 +686,7 @@ fn lateral_study(out: &Path, file: &AircraftDefinition, table: &TableAero, summa
     )?;
 
     // Through a 9 s span morph, disturbed as it starts.
-    let aircraft = with_aero(file, morph(0.0, 1.0, 9.0)?, table.clone())?;
+    let aircraft = with_aero(file, thesis_morph(0.0, 1.0, MORPH_START, 9.0)?, table.clone())?;
     let initial = trim(&aircraft, &cruise(0.0), &TrimBounds::default())?;
     let fixed = LateralHold::design(&aircraft, &initial, 0.0, &weights, 0.0)?;
     let grid = thesis_grid()?;

@@ -10,7 +10,8 @@
 //!   [`aero`], [`coefficient`] and [`table`]: aerodynamics behind one trait, typed coefficient
 //!   names, coefficient tables over N morph parameters with multilinear interpolation (the
 //!   thesis's SURFACES tables among them); [`schedule`]: morph schedules; [`atmosphere`]: ISA; [`integrate`]: RK4 and
-//!   Dormand–Prince 5(4); [`builtin`]: the default aircraft (its file and tables); [`history`]: time histories and CSV.
+//!   Dormand–Prince 5(4); [`builtin`]: the default aircraft (its file and tables); [`history`]: time histories and CSV;
+//!   [`lag`]: a quasi-steady model with the lag of a shape change.
 //!
 //! ```
 //! use morph_dynamics_core::aero::{AeroInput, Controls, TableAero};
@@ -50,6 +51,7 @@ pub mod definition;
 pub mod error;
 pub mod history;
 pub mod integrate;
+pub mod lag;
 pub mod longitudinal;
 mod memo;
 pub mod morph;

@@ -165,9 +165,7 @@ impl UnsteadyInTheLoop {
             Ok(Lattice::with_placement(&chosen, VortexPlacement::MeanSurface)?)
         };
         let rates: Vec<f64> = (0..p.len()).map(|k| self.morphing.sample(k, t).map_or(0.0, |s| s.rate)).collect();
-        let h = 1e-3;
-        let shifted = |sign: f64| -> Vec<f64> { p.iter().zip(&rates).map(|(v, r)| v + sign * r * h).collect() };
-        let motion = SurfaceMotion::between(&lattice_at(&shifted(-1.0))?, &lattice_at(&shifted(1.0))?, 2.0 * h)?;
+        let motion = SurfaceMotion::of_shape_change(lattice_at, p, &rates)?;
         let options = VlmOptions::default().with_core(VortexCore::Uniform(self.options.core));
         let steady = VortexLattice::new(lattice_at(p)?, Reference { point: cg, ..self.reference }, options)?;
         let flow = FlowCondition {

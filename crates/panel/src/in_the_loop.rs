@@ -163,9 +163,6 @@ pub struct LatticeInTheLoop {
 /// How many recent shapes are kept (a step's stages straddle at most two updates).
 const KEPT_SHAPES: usize = 2;
 
-/// The finite-difference half interval of the surface velocities, s.
-const MOTION_STEP: f64 = 1e-3;
-
 impl Clone for LatticeInTheLoop {
     /// A model with the same definition, schedules and options, and no shapes built yet.
     fn clone(&self) -> Self {
@@ -288,13 +285,7 @@ impl LatticeInTheLoop {
         let lattice_at = |p: &[f64]| -> Result<Lattice> { Ok(Lattice::new(&definition.geometry(p, cg)?.surfaces)?) };
         let geometry = definition.geometry(values, cg)?;
         let lattice = Lattice::new(&geometry.surfaces)?;
-        let motion = if moving {
-            let shifted =
-                |sign: f64| -> Vec<f64> { values.iter().zip(rates).map(|(v, r)| v + sign * r * MOTION_STEP).collect() };
-            Some(SurfaceMotion::between(&lattice_at(&shifted(-1.0))?, &lattice_at(&shifted(1.0))?, 2.0 * MOTION_STEP)?)
-        } else {
-            None
-        };
+        let motion = if moving { Some(SurfaceMotion::of_shape_change(lattice_at, values, rates)?) } else { None };
         let store = self.options.between == Between::Solve || self.options.refresh == Refresh::EveryEvaluation;
         let model =
             VortexLattice::new(lattice, geometry.reference, self.options.vlm.with_stored_force_influence(store))?;

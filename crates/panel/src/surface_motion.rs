@@ -56,6 +56,17 @@ impl SurfaceMotion {
         })
     }
 
+    /// The motion of the lattice `lattice_at` gives for parameter values `values` changing at
+    /// `rates` (per second): the two shapes a millisecond either side ([`straddle`]).
+    pub fn of_shape_change(
+        lattice_at: impl Fn(&[f64]) -> Result<Lattice>,
+        values: &[f64],
+        rates: &[f64],
+    ) -> Result<Self> {
+        let ([before, after], interval) = straddle(values, rates);
+        Self::between(&lattice_at(&before)?, &lattice_at(&after)?, interval)
+    }
+
     /// Number of panels.
     pub fn len(&self) -> usize {
         self.control.len()
@@ -96,6 +107,17 @@ impl SurfaceMotion {
             .map(|v| v.norm())
             .fold(0.0, f64::max)
     }
+}
+
+/// The half interval of the central difference that gives a shape change's velocities, s: short
+/// against any morph, long enough for the positions' rounding (1e-13 of a metre over a millisecond).
+const HALF_INTERVAL: f64 = 1e-3;
+
+/// The parameter values [`HALF_INTERVAL`] before and after `values` changing at `rates`, and the
+/// interval between them, s: the two shapes whose difference is the shape's velocity.
+pub fn straddle(values: &[f64], rates: &[f64]) -> ([Vec<f64>; 2], f64) {
+    let shifted = |sign: f64| values.iter().zip(rates).map(|(v, r)| v + sign * r * HALF_INTERVAL).collect();
+    ([shifted(-1.0), shifted(1.0)], 2.0 * HALF_INTERVAL)
 }
 
 #[cfg(test)]

@@ -9,9 +9,6 @@ use morph_geometry::definition::AircraftDefinition;
 use morph_geometry::{Lattice, VortexPlacement};
 use nalgebra::{Rotation3, Vector3};
 
-/// The finite-difference half interval of the corner velocities, s.
-const MOTION_STEP: f64 = 1e-3;
-
 /// A definition's surfaces (all, or the ones named) on their mean surfaces, changing shape with the
 /// schedules `morphing`, held at angle of attack `alpha` (nose up about the y axis through the
 /// first shape's centre of gravity). The corners' velocities are their displacement between the
@@ -64,12 +61,11 @@ impl MorphingMotion {
         let state = self.morphing.at(t);
         let p = state.values();
         let rates: Vec<f64> = (0..p.len()).map(|k| self.morphing.sample(k, t).map_or(0.0, |s| s.rate)).collect();
-        let shifted =
-            |sign: f64| -> Vec<f64> { p.iter().zip(&rates).map(|(v, r)| v + sign * r * MOTION_STEP).collect() };
         let moving = rates.iter().any(|r| *r != 0.0);
         let now = self.grids(p)?;
+        let ([before, after], interval) = crate::surface_motion::straddle(p, &rates);
         let (before, after) =
-            if moving { (self.grids(&shifted(-1.0))?, self.grids(&shifted(1.0))?) } else { (now.clone(), now.clone()) };
+            if moving { (self.grids(&before)?, self.grids(&after)?) } else { (now.clone(), now.clone()) };
         let turn = Rotation3::from_axis_angle(&Vector3::y_axis(), alpha);
         let rotation = Vector3::new(0.0, pitch_rate, 0.0);
         now.iter()
@@ -82,7 +78,7 @@ impl MorphingMotion {
                     .iter()
                     .zip(a.points())
                     .zip(&arms)
-                    .map(|((b, a), arm)| turn * ((a - b) / (2.0 * MOTION_STEP)) + rotation.cross(arm))
+                    .map(|((b, a), arm)| turn * ((a - b) / interval) + rotation.cross(arm))
                     .collect();
                 Ok(SurfaceState { grid: grid.with_points(points)?, velocities })
             })
