@@ -275,8 +275,8 @@ pub struct VortexLattice {
     system: System,
     leg_forces: bool,
     /// The velocity of every horseshoe at each force point of [`VortexLattice::force_targets`]
-    /// (x, y and z parts, a target's horseshoes after another's), when the options keep it.
-    force_influence: Option<[Vec<f64>; 3]>,
+    /// (a target's horseshoes after another's), when the options keep it.
+    force_influence: Option<Vec<Vector3<f64>>>,
 }
 
 /// The solution for one flow condition.
@@ -708,18 +708,29 @@ impl VortexLattice {
             mirror.filter(|m| m.image[j] != j).map(|_| sums.iter().map(|v| reflect(*v)).collect())
         };
         if let Some(stored) = &self.force_influence {
-            // The sums are the stored influence times the strengths: for each target and column,
-            // three dot products over the horseshoes (a product too thin for a packed matrix kernel).
+            // The sums are the stored influence times the strengths, two columns at a time in
+            // one pass over a target's row (the row is read once per pair, the sums stay in
+            // registers).
             let strengths: Vec<Vec<f64>> =
                 (0..width).map(|c| (0..n).map(|i| weights[i * width + c]).collect()).collect();
-            let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(a, b)| a * b).sum::<f64>();
             let evaluated = targets
                 .iter()
                 .enumerate()
                 .map(|(a, &j)| {
-                    let [x, y, z] = stored.each_ref().map(|w| &w[a * n..(a + 1) * n]);
-                    let sums: Velocities =
-                        strengths.iter().map(|g| Vector3::new(dot(x, g), dot(y, g), dot(z, g))).collect();
+                    let row = &stored[a * n..(a + 1) * n];
+                    let mut sums: Velocities = Vec::with_capacity(width);
+                    for pair in strengths.chunks(2) {
+                        let (g0, g1) = (&pair[0], pair.get(1).unwrap_or(&pair[0]));
+                        let (mut s0, mut s1) = (Vector3::zeros(), Vector3::zeros());
+                        for ((v, w0), w1) in row.iter().zip(g0).zip(g1) {
+                            s0 += v * *w0;
+                            s1 += v * *w1;
+                        }
+                        sums.push(s0);
+                        if pair.len() == 2 {
+                            sums.push(s1);
+                        }
+                    }
                     let (direct, image) = sums.split_at(k);
                     (j, direct.to_vec(), image_of(j, image))
                 })
@@ -793,8 +804,8 @@ impl VortexLattice {
     }
 
     /// The velocity of every horseshoe (unit strength) at each of [`VortexLattice::force_targets`]'s
-    /// force points: its x, y and z parts, a target's horseshoes after another's.
-    fn force_influence(&self) -> [Vec<f64>; 3] {
+    /// force points, a target's horseshoes after another's.
+    fn force_influence(&self) -> Vec<Vector3<f64>> {
         let (n, panels) = (self.len(), &self.lattice.panels);
         let targets = self.force_targets();
         let blocks: Vec<Vec<Vector3<f64>>> = targets
@@ -816,7 +827,7 @@ impl VortexLattice {
             })
             .collect();
         // Each block holds its targets' horseshoes one target after another, as the result does.
-        std::array::from_fn(|axis| blocks.iter().flatten().map(|v| v[axis]).collect())
+        blocks.concat()
     }
 
     fn strip_loads(&self, forces: &[Vector3<f64>], flow: &FlowCondition) -> Vec<StripLoad> {
