@@ -113,7 +113,7 @@ impl SurfaceMotion {
 /// against any morph, long enough for the positions' rounding (1e-13 of a metre over a millisecond).
 const HALF_INTERVAL: f64 = 1e-3;
 
-/// The parameter values [`HALF_INTERVAL`] before and after `values` changing at `rates`, and the
+/// The parameter values a millisecond before and after `values` changing at `rates`, and the
 /// interval between them, s: the two shapes whose difference is the shape's velocity.
 pub fn straddle(values: &[f64], rates: &[f64]) -> ([Vec<f64>; 2], f64) {
     let shifted = |sign: f64| values.iter().zip(rates).map(|(v, r)| v + sign * r * HALF_INTERVAL).collect();
