@@ -13,10 +13,11 @@
 //! - Before the flight the unsteady lattice sheds its wake for `settle` seconds at the start's
 //!   attitude; the small static difference left then (the converged wake against the steady
 //!   lattice's straight legs) is taken as zero, so a trimmed start stays trimmed.
-//! - **Step-size limit**: the increment lags the state by one step, so the step must be short
-//!   against the fastest mode it affects: at most a tenth of $1/\omega$ of the short period
-//!   ([`CouplingOptions::step`], 0.02 s by default, against the default aircraft's short period of
-//!   about 0.2 s per radian).
+//! - **Step-size limit**: the increment lags the flight by one step, so the step must be short
+//!   against the short period: $\Delta t\,\omega_{sp} \le 0.25$ ([`CouplingOptions::step`],
+//!   0.02 s by default, against the default aircraft's $\omega_{sp}$ of 10–12 rad/s). There,
+//!   halving the step changes the coupled flight through the combined 2 s morph by 0.02 m and
+//!   0.009° over 8 s, 1.5 % of what the wake changes (1.45 m and 0.83°).
 //! - The unsteady lattice holds the start's airspeed; the increments are coefficients, applied at
 //!   each evaluation's dynamic pressure. The wake is convected straight aft in the air frame (small
 //!   disturbances of the flight path).
