@@ -43,7 +43,7 @@ use morph_dynamics::dynamics::lag::MorphLag;
 use morph_dynamics::dynamics::morph::Morphing;
 use morph_dynamics::dynamics::scenario::{self, Scenario};
 use morph_dynamics::geometry::definition::AircraftDefinition;
-use morph_dynamics::geometry::{Lattice, Reference, VortexPlacement};
+use morph_dynamics::geometry::Reference;
 use morph_dynamics::nalgebra::Vector3;
 use morph_dynamics::panel::coupled::{CouplingOptions, UnsteadyInTheLoop};
 use morph_dynamics::panel::database::{self, DatabaseOptions};
@@ -249,14 +249,9 @@ fn coefficients(
     let reference = Reference { area, chord, span, point: cg0 };
     let motion = MorphingMotion::new(file, morphing, &["wing"], trimmed.alpha)?;
     let options = UvlmOptions::new(speed).with_density(density).with_step(UVLM_STEP).with_max_wake_rows(WAKE_ROWS);
-    let mut wing = UnsteadyLattice::new(motion, reference, options.with_core(CORE))?;
+    let mut wing = UnsteadyLattice::new(motion.clone(), reference, options.with_core(CORE))?;
     let history = wing.run_for(MORPH_START + duration + 0.5)?;
     let end = MORPH_START + duration;
-    let wing_lattice = |p: &[f64], cg: Vector3<f64>| -> morph_dynamics::panel::Result<(Lattice, Reference)> {
-        let g = file.geometry(p, cg)?;
-        let chosen: Vec<_> = g.surfaces.into_iter().filter(|s| s.wing.name == "wing").collect();
-        Ok((Lattice::with_placement(&chosen, VortexPlacement::MeanSurface)?, Reference { point: cg, ..reference }))
-    };
     let mut rows = Vec::new();
     for h in history.iter().filter(|h| h.time >= MORPH_START - 0.2).step_by(SAMPLE_EVERY) {
         let t = h.time;
@@ -275,10 +270,11 @@ fn coefficients(
         // The wing's steady lattice at this shape (its moment about this shape's cg), frozen and
         // with the surfaces' velocities, on the unsteady lattice's reference.
         let cg = file.centre_of_gravity(p)?;
-        let (lattice, r) = wing_lattice(p, cg)?;
-        let rates: Vec<f64> = (0..p.len()).map(|k| morphing.sample(k, t).map_or(0.0, |s| s.rate)).collect();
-        let surface_motion = SurfaceMotion::of_shape_change(|q| Ok(wing_lattice(q, cg)?.0), p, &rates)?;
-        let steady = VortexLattice::new(lattice, r, VlmOptions::default().with_core(VortexCore::Uniform(CORE)))?;
+        let wing_lattice = |q: &[f64]| motion.lattice(q, cg);
+        let surface_motion = SurfaceMotion::of_shape_change(wing_lattice, p, morphing.rates_at(t).values())?;
+        let r = Reference { point: cg, ..reference };
+        let steady =
+            VortexLattice::new(wing_lattice(p)?, r, VlmOptions::default().with_core(VortexCore::Uniform(CORE)))?;
         let flow = FlowCondition { density, ..FlowCondition::new(speed, trimmed.alpha) };
         let pair = |c: &morph_dynamics::panel::Coefficients| [c.lift, c.pitch];
         let frozen = pair(&steady.solve(&flow)?.total.coefficients);

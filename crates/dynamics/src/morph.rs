@@ -149,6 +149,16 @@ impl Morphing {
         state
     }
 
+    /// Every parameter's rate of change at time `t`, per second, as a state of the same parameters.
+    #[inline]
+    pub fn rates_at(&self, t: f64) -> MorphState {
+        let mut state = MorphState { values: [0.0; MAX_PARAMETERS], len: self.len };
+        for (v, s) in state.values.iter_mut().zip(self.schedules()) {
+            *v = s.at(t).rate;
+        }
+        state
+    }
+
     /// Value, rate and acceleration of parameter `k` at time `t`.
     #[inline]
     pub fn sample(&self, k: usize, t: f64) -> Option<Sample> {

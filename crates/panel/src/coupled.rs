@@ -33,7 +33,7 @@ use morph_dynamics_core::aero::{loads_from_coefficients, AeroInput, AeroLoads, A
 use morph_dynamics_core::morph::Morphing;
 use morph_dynamics_core::DynamicsError;
 use morph_geometry::definition::AircraftDefinition;
-use morph_geometry::{Lattice, Reference, VortexPlacement};
+use morph_geometry::Reference;
 use nalgebra::Vector3;
 use std::sync::Mutex;
 
@@ -59,20 +59,30 @@ impl Default for CouplingOptions {
     }
 }
 
-/// The unsteady lattice, the time of its next step (flight time), and the increment in force.
+/// The unsteady lattice, the time of its next step (flight time), the increment in force, and the
+/// steady lattice of the last shape.
 #[derive(Debug)]
 struct Coupling {
     wake: UnsteadyLattice<FlownMotion>,
     next: f64,
     increment: [f64; 6],
     offset: [f64; 6],
+    steady: Option<Steady>,
+}
+
+/// The steady lattice of the unsteady lattice's rings at one shape (its values and rates, bit for
+/// bit), factorised, and its surfaces' motion: rebuilt only when the shape changes.
+#[derive(Debug)]
+struct Steady {
+    key: Vec<u64>,
+    model: VortexLattice,
+    motion: SurfaceMotion,
 }
 
 /// The lattice in the loop with the unsteady lattice's increment (see the [module](self)).
 #[derive(Debug)]
 pub struct UnsteadyInTheLoop {
     quasi: LatticeInTheLoop,
-    definition: AircraftDefinition,
     morphing: Morphing,
     options: CouplingOptions,
     airspeed: f64,
@@ -110,6 +120,7 @@ impl UnsteadyInTheLoop {
         let reference = Reference { area, chord, span, point: definition.centre_of_gravity(p0.values())? };
         // The unsteady lattice's clock leads the flight's by the settling time, a whole number of
         // steps so that its steps fall on the flight's.
+        let step = coupling.step;
         let settle = (coupling.settle / coupling.step).round() * coupling.step;
         let lead = settle - start.time;
         let uvlm = UvlmOptions::new(start.airspeed)
@@ -121,21 +132,23 @@ impl UnsteadyInTheLoop {
         let settled = wake.run_for(settle)?;
         let model = Self {
             quasi,
-            definition: definition.clone(),
             morphing,
             options: coupling,
             airspeed: start.airspeed,
             density: start.density,
             reference,
-            coupling: Mutex::new(Coupling { wake, next: start.time, increment: [0.0; 6], offset: [0.0; 6] }),
+            coupling: Mutex::new(Coupling {
+                wake,
+                next: start.time + step,
+                increment: [0.0; 6],
+                offset: [0.0; 6],
+                steady: None,
+            }),
         };
-        let last = settled.last().map(|l| l.loads.coefficients);
-        let mut c = model.coupling.lock().map_err(|_| PanelError::Motion("the coupling was poisoned"))?;
-        if let Some(last) = last {
-            c.offset = model.departure(&last, start.time, start.alpha, 0.0)?;
+        if let Some(last) = settled.last() {
+            let mut c = model.coupling.lock().map_err(|_| PanelError::Poisoned("the coupling"))?;
+            c.offset = model.departure(&mut c, &last.loads.coefficients, start.time, start.alpha, 0.0)?;
         }
-        c.next = start.time + model.options.step;
-        drop(c);
         Ok(model)
     }
 
@@ -150,43 +163,41 @@ impl UnsteadyInTheLoop {
         self.coupling.lock().map_or(([0.0; 6], 0, 0), |c| (c.increment, c.wake.rings(), c.wake.wake_rings()))
     }
 
-    /// The unsteady lattice's coefficients less the steady lattice's of the same surfaces at flight
-    /// time `t`, angle of attack `alpha` and pitch rate `q`.
-    fn departure(&self, unsteady: &Coefficients, t: f64, alpha: f64, q: f64) -> Result<[f64; 6]> {
-        let p = self.morphing.at(t);
-        let p = p.values();
-        let cg = self.definition.centre_of_gravity(p)?;
-        let lattice_at = |values: &[f64]| -> Result<Lattice> {
-            let g = self.definition.geometry(values, cg)?;
-            let chosen: Vec<_> = g
-                .surfaces
-                .into_iter()
-                .filter(|s| self.options.surfaces.is_empty() || self.options.surfaces.contains(&s.wing.name))
-                .collect();
-            Ok(Lattice::with_placement(&chosen, VortexPlacement::MeanSurface)?)
-        };
-        let rates: Vec<f64> = (0..p.len()).map(|k| self.morphing.sample(k, t).map_or(0.0, |s| s.rate)).collect();
-        let motion = SurfaceMotion::of_shape_change(lattice_at, p, &rates)?;
-        let options = VlmOptions::default().with_core(VortexCore::Uniform(self.options.core));
-        let steady = VortexLattice::new(lattice_at(p)?, Reference { point: cg, ..self.reference }, options)?;
+    /// The unsteady lattice's coefficients less the steady lattice's of the same rings at flight
+    /// time `t`, angle of attack `alpha` and pitch rate `q` (the steady lattice kept in `c` while
+    /// the shape holds).
+    fn departure(&self, c: &mut Coupling, unsteady: &Coefficients, t: f64, alpha: f64, q: f64) -> Result<[f64; 6]> {
+        let (state, rates) = (self.morphing.at(t), self.morphing.rates_at(t));
+        let (p, rates) = (state.values(), rates.values());
+        let key: Vec<u64> = p.iter().chain(rates).map(|v| v.to_bits()).collect();
+        if c.steady.as_ref().is_none_or(|s| s.key != key) {
+            let shape = c.wake.motion().shape();
+            let cg = shape.definition().centre_of_gravity(p)?;
+            let lattice_at = |values: &[f64]| shape.lattice(values, cg);
+            let motion = SurfaceMotion::of_shape_change(lattice_at, p, rates)?;
+            let options = VlmOptions::default().with_core(VortexCore::Uniform(self.options.core));
+            let model = VortexLattice::new(lattice_at(p)?, Reference { point: cg, ..self.reference }, options)?;
+            c.steady = Some(Steady { key, model, motion });
+        }
+        let steady = c.steady.as_ref().expect("the steady lattice was just set");
         let flow = FlowCondition {
             rates: Vector3::new(0.0, q, 0.0),
             density: self.density,
             ..FlowCondition::new(self.airspeed, alpha)
         };
-        let s = steady.solve_moving(&flow, &motion)?.total.coefficients;
+        let s = steady.model.solve_moving(&flow, &steady.motion)?.total.coefficients;
         let u = unsteady;
         Ok([u.lift - s.lift, u.drag - s.drag, u.side - s.side, u.roll - s.roll, u.pitch - s.pitch, u.yaw - s.yaw])
     }
 
     /// Advances the unsteady lattice through every step due by `input`'s time, at its flow.
     fn catch_up(&self, input: &AeroInput) -> Result<[f64; 6]> {
-        let mut c = self.coupling.lock().map_err(|_| PanelError::Motion("the coupling was poisoned"))?;
+        let mut c = self.coupling.lock().map_err(|_| PanelError::Poisoned("the coupling"))?;
         while input.time >= c.next - 1e-9 * self.options.step {
             let t = c.next;
             c.wake.motion().set(input.alpha, input.rates.y);
             let loads = c.wake.advance()?;
-            let d = self.departure(&loads.loads.coefficients, t, input.alpha, input.rates.y)?;
+            let d = self.departure(&mut c, &loads.loads.coefficients, t, input.alpha, input.rates.y)?;
             let offset = c.offset;
             c.increment = std::array::from_fn(|k| d[k] - offset[k]);
             c.next = t + self.options.step;

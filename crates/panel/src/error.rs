@@ -73,6 +73,9 @@ pub enum PanelError {
     /// A surface motion does not fit its lattice (another panel layout, or a bad interval).
     #[error("surface motion: {0}")]
     Motion(&'static str),
+    /// A model's cache was left poisoned by a panic in another thread.
+    #[error("{0} was poisoned by a panic in another thread")]
+    Poisoned(&'static str),
     /// A result came out non-finite.
     #[error("the solution is not finite ({0})")]
     NonFinite(&'static str),

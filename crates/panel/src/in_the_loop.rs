@@ -238,7 +238,7 @@ impl LatticeInTheLoop {
     }
 
     /// The flow of an input, its controls by name.
-    fn flow(&self, input: &AeroInput) -> Result<FlowCondition> {
+    fn flow(&self, input: &AeroInput) -> FlowCondition {
         let mut flow = FlowCondition {
             airspeed: input.airspeed,
             alpha: input.alpha,
@@ -253,14 +253,12 @@ impl LatticeInTheLoop {
                 flow.controls.insert(name.clone(), deflection);
             }
         }
-        Ok(flow)
+        flow
     }
 
     /// The shape (values and rates) an evaluation at `input` sees, and the update slot it is in.
     fn shape_at(&self, input: &AeroInput) -> (Vec<f64>, Vec<f64>, i64) {
-        let rates_at = |t: f64| -> Vec<f64> {
-            (0..self.morphing.len()).map(|k| self.morphing.sample(k, t).map_or(0.0, |s| s.rate)).collect()
-        };
+        let rates_at = |t: f64| self.morphing.rates_at(t).values().to_vec();
         match self.options.refresh {
             Refresh::EveryEvaluation => (input.morph.values().to_vec(), rates_at(input.time), 0),
             Refresh::Rate(hz) => {
@@ -276,7 +274,7 @@ impl LatticeInTheLoop {
     fn shape(&self, values: &[f64], rates: &[f64]) -> Result<Arc<Shape>> {
         let moving = self.options.surface_motion && rates.iter().any(|r| *r != 0.0);
         let key: Vec<u64> = values.iter().chain(rates.iter().filter(|_| moving)).map(|v| v.to_bits()).collect();
-        let mut shapes = self.shapes.lock().map_err(|_| PanelError::Database("a lattice cache was poisoned".into()))?;
+        let mut shapes = self.shapes.lock().map_err(|_| PanelError::Poisoned("the lattice in the loop's shapes"))?;
         if let Some(s) = shapes.iter().find(|s| s.key == key) {
             return Ok(s.clone());
         }
@@ -307,28 +305,27 @@ impl LatticeInTheLoop {
         Ok(solution.total.coefficients)
     }
 
-    /// The coefficients at `input` from the update of its slot, held or extended to its flow.
-    fn at_update(&self, slot: i64, shape: Arc<Shape>, flow: FlowCondition) -> Result<(Arc<Shape>, Coefficients)> {
-        let mut held = self.held.lock().map_err(|_| PanelError::Database("a lattice cache was poisoned".into()))?;
-        let current = held.as_ref().filter(|h| h.slot == slot && Arc::ptr_eq(&h.shape, &shape));
+    /// The coefficients at `flow` from the update of its slot, held or extended to the flow.
+    fn at_update(&self, slot: i64, shape: &Arc<Shape>, flow: &FlowCondition) -> Result<Coefficients> {
+        let mut held = self.held.lock().map_err(|_| PanelError::Poisoned("the lattice in the loop's update"))?;
+        let current = held.as_ref().filter(|h| h.slot == slot && Arc::ptr_eq(&h.shape, shape));
         let h = match current {
             Some(h) => h,
             None => {
-                self.counts[1].fetch_add(1, Ordering::Relaxed);
                 let (coefficients, derivatives) = if self.options.between == Between::Linearised {
+                    self.counts[1].fetch_add(1, Ordering::Relaxed);
                     let (s, d) = match &shape.motion {
-                        Some(motion) => shape.model.derivatives_moving(&flow, motion)?,
-                        None => shape.model.derivatives(&flow)?,
+                        Some(motion) => shape.model.derivatives_moving(flow, motion)?,
+                        None => shape.model.derivatives(flow)?,
                     };
                     (s.total.coefficients, Some(d))
                 } else {
-                    self.counts[1].fetch_sub(1, Ordering::Relaxed);
-                    (self.solve(&shape, &flow)?, None)
+                    (self.solve(shape, flow)?, None)
                 };
                 held.insert(Held { slot, shape: shape.clone(), flow: flow.clone(), coefficients, derivatives })
             }
         };
-        let Some(d) = &h.derivatives else { return Ok((shape, h.coefficients)) };
+        let Some(d) = &h.derivatives else { return Ok(h.coefficients) };
         // The first-order change from the update's flow: angles, stability-axis rates per
         // b/2V, c/2V, b/2V, and each control.
         let [_, chord, span] = shape.reference;
@@ -336,7 +333,7 @@ impl LatticeInTheLoop {
             let s = body_to_stability(f.alpha, f.rates);
             [s.x * span, s.y * chord, s.z * span].map(|r| r / (2.0 * f.airspeed))
         };
-        let (now, then) = (hat(&flow), hat(&h.flow));
+        let (now, then) = (hat(flow), hat(&h.flow));
         let mut c = h.coefficients;
         let terms = [
             (&d.alpha, flow.alpha - h.flow.alpha),
@@ -350,9 +347,9 @@ impl LatticeInTheLoop {
         }
         for (name, per) in &d.controls {
             let at = |f: &FlowCondition| f.controls.get(name).copied().unwrap_or(0.0);
-            c = c.plus(per.scaled(at(&flow) - at(&h.flow)));
+            c = c.plus(per.scaled(at(flow) - at(&h.flow)));
         }
-        Ok((shape, c))
+        Ok(c)
     }
 }
 
@@ -365,13 +362,10 @@ impl AeroModel for LatticeInTheLoop {
         let evaluate = || -> Result<([f64; 3], Coefficients)> {
             let (values, rates, slot) = self.shape_at(input);
             let shape = self.shape(&values, &rates)?;
-            let flow = self.flow(input)?;
-            let (shape, c) = match (self.options.refresh, self.options.between) {
-                (Refresh::EveryEvaluation, _) | (_, Between::Solve) => {
-                    let c = self.solve(&shape, &flow)?;
-                    (shape, c)
-                }
-                _ => self.at_update(slot, shape, flow)?,
+            let flow = self.flow(input);
+            let c = match (self.options.refresh, self.options.between) {
+                (Refresh::EveryEvaluation, _) | (_, Between::Solve) => self.solve(&shape, &flow)?,
+                _ => self.at_update(slot, &shape, &flow)?,
             };
             Ok((shape.reference, c))
         };

@@ -44,26 +44,37 @@ impl MorphingMotion {
         Ok(Self { definition: definition.clone(), morphing, surfaces, alpha, pivot })
     }
 
-    /// The grids of the chosen surfaces at parameter values `p`, unrotated.
-    fn grids(&self, p: &[f64]) -> Result<Vec<SurfaceGrid>> {
-        let geometry = self.definition.geometry(p, self.pivot)?;
+    /// The chosen surfaces' lattice on their mean surfaces at parameter values `p`, unrotated,
+    /// with its moment reference at `reference_point`: the panels the unsteady lattice's grids are
+    /// made of, and the steady lattice of the same rings.
+    pub fn lattice(&self, p: &[f64], reference_point: Vector3<f64>) -> Result<Lattice> {
+        let geometry = self.definition.geometry(p, reference_point)?;
         let chosen: Vec<_> = geometry
             .surfaces
             .into_iter()
             .filter(|s| self.surfaces.is_empty() || self.surfaces.contains(&s.wing.name))
             .collect();
-        grids_of(&Lattice::with_placement(&chosen, VortexPlacement::MeanSurface)?)
+        Ok(Lattice::with_placement(&chosen, VortexPlacement::MeanSurface)?)
+    }
+
+    /// The definition.
+    pub fn definition(&self) -> &AircraftDefinition {
+        &self.definition
+    }
+
+    /// The grids of the chosen surfaces at parameter values `p`, unrotated.
+    fn grids(&self, p: &[f64]) -> Result<Vec<SurfaceGrid>> {
+        grids_of(&self.lattice(p, self.pivot)?)
     }
 
     /// The surfaces at the shape of time `t`, turned nose up by `alpha` about the pivot and
     /// pitching at `pitch_rate`, rad/s, about it.
     pub(crate) fn states(&self, t: f64, alpha: f64, pitch_rate: f64) -> Result<Vec<SurfaceState>> {
-        let state = self.morphing.at(t);
-        let p = state.values();
-        let rates: Vec<f64> = (0..p.len()).map(|k| self.morphing.sample(k, t).map_or(0.0, |s| s.rate)).collect();
+        let (state, rates) = (self.morphing.at(t), self.morphing.rates_at(t));
+        let (p, rates) = (state.values(), rates.values());
         let moving = rates.iter().any(|r| *r != 0.0);
         let now = self.grids(p)?;
-        let ([before, after], interval) = crate::surface_motion::straddle(p, &rates);
+        let ([before, after], interval) = crate::surface_motion::straddle(p, rates);
         let (before, after) =
             if moving { (self.grids(&before)?, self.grids(&after)?) } else { (now.clone(), now.clone()) };
         let turn = Rotation3::from_axis_angle(&Vector3::y_axis(), alpha);
@@ -129,6 +140,11 @@ impl FlownMotion {
     /// The angle of attack and pitch rate in force.
     pub fn attitude(&self) -> (f64, f64) {
         self.attitude.lock().map_or((self.shape.alpha, 0.0), |a| *a)
+    }
+
+    /// The surfaces' motion without the attitude.
+    pub fn shape(&self) -> &MorphingMotion {
+        &self.shape
     }
 
     /// The flight time of the motion's time `t`.
