@@ -13,7 +13,7 @@ use morph_dynamics::dynamics::morph::MorphState;
 use morph_dynamics::dynamics::morph::Morphing;
 use morph_dynamics::geometry::definition::AircraftDefinition;
 use morph_dynamics::geometry::AvlGeometry;
-use morph_dynamics::panel::database::{self, DatabaseOptions};
+use morph_dynamics::panel::flight::database::{self, DatabaseOptions};
 use morph_dynamics::panel::{FlowCondition, VlmOptions, VortexLattice};
 use std::hint::black_box;
 use std::path::Path;
@@ -56,14 +56,18 @@ fn bench(c: &mut Criterion) {
     // The second aircraft's database per node: its 27-node grid, the yardstick being one
     // lattice solve with derivatives of its default shape (the database's work per node).
     let glider = AircraftDefinition::from_json(include_str!("../examples/data/aircraft/swept_glider.json")).unwrap();
-    let grid = morph_dynamics::panel::database::grid(&glider).unwrap();
-    let options = morph_dynamics::panel::database::DatabaseOptions::default();
+    let grid = morph_dynamics::panel::flight::database::grid(&glider).unwrap();
+    let options = morph_dynamics::panel::flight::database::DatabaseOptions::default();
     group.bench_function("glider_database_27", |b| {
-        b.iter(|| black_box(morph_dynamics::panel::database::build(&glider, &grid, &options, &|_, _| {}).unwrap()))
+        b.iter(|| {
+            black_box(morph_dynamics::panel::flight::database::build(&glider, &grid, &options, &|_, _| {}).unwrap())
+        })
     });
     group.bench_function("glider_one_node", |b| {
         b.iter(|| {
-            black_box(morph_dynamics::panel::database::coefficients(&glider, &glider.defaults(), &options).unwrap())
+            black_box(
+                morph_dynamics::panel::flight::database::coefficients(&glider, &glider.defaults(), &options).unwrap(),
+            )
         })
     });
     group.finish();

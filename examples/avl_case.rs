@@ -20,7 +20,7 @@
 //! With `--modes` it trims level flight (flight-path angle 0) at the airspeed `V`, m/s, with the
 //! elevator (the control named by `--elevator`, or the first whose name contains "elev"), using
 //! the lattice's quasi-steady loads and the rigid body of the mass file
-//! (`panel::flight::avl_aircraft` trimmed and analysed by `control::level::level_flight`), and prints `alpha_deg`, `elevator_deg`, `CL` and `modes`: every
+//! (`panel::flight::avl::avl_aircraft` trimmed and analysed by `control::level::level_flight`), and prints `alpha_deg`, `elevator_deg`, `CL` and `modes`: every
 //! eigenvalue of the linear model in 1/s as `{"name", "re", "im"}` (both members of a complex
 //! pair), named `short_period`, `phugoid`, `dutch_roll`, `roll`, `spiral`, or `real` and
 //! `oscillatory` where no name fits. `--apparent-mass` adds the surfaces' flat-plate apparent mass
@@ -37,7 +37,7 @@ use morph_dynamics::dynamics::aero::AeroInput;
 use morph_dynamics::dynamics::morph::MorphState;
 use morph_dynamics::geometry::{AvlGeometry, AvlMass, SurfaceMesh};
 use morph_dynamics::panel::avl_names::five;
-use morph_dynamics::panel::flight::{apparent_mass, avl_aircraft, ApparentMass, TRIM_ALPHA, TRIM_ELEVATOR};
+use morph_dynamics::panel::flight::avl::{apparent_mass, avl_aircraft, ApparentMass, TRIM_ALPHA, TRIM_ELEVATOR};
 use morph_dynamics::panel::source_doublet::{PanelMethod, PanelOptions};
 use morph_dynamics::panel::{FlowCondition, ResolutionWarning, StabilityDerivatives, VlmOptions, VortexLattice};
 use std::path::PathBuf;

@@ -3,9 +3,9 @@
 //!
 //! 1. **Tables**: the lattice database of the aircraft's file over its morph grid, interpolated.
 //! 2. **The lattice in the loop**: the same lattice solved for the shape of the moment at 50 Hz,
-//!    with the moving surfaces' velocity in the flow (`panel::in_the_loop`).
+//!    with the moving surfaces' velocity in the flow (`panel::flight::in_the_loop`).
 //! 3. **The unsteady lattice** of the wing with its shed wake, morphing at the trim attitude
-//!    (`panel::unsteady::MorphingMotion`), against the steady lattice of the same wing at each
+//!    (`panel::flight::morphing::MorphingMotion`), against the steady lattice of the same wing at each
 //!    instant, frozen and with its surfaces' motion.
 //!
 //! At the start shape's trim (fixed α and elevator) it records the lift and pitching-moment
@@ -13,7 +13,7 @@
 //! frozen shape as a first-order lag of each coefficient (C(t) ≈ C_frozen(t − τ)), and flies
 //! the six-degree-of-freedom aircraft open-loop through each morph on the tables, on the lattice
 //! in the loop, and (for the 2 s and 4 s morphs) on the lattice in the loop with the unsteady
-//! lattice of the wing coupled (`panel::coupled`).
+//! lattice of the wing coupled (`panel::flight::coupled`).
 //!
 //! ```text
 //! cargo run --release --example morph_rates [-- --out DIR]
@@ -45,10 +45,11 @@ use morph_dynamics::dynamics::scenario::{self, Scenario};
 use morph_dynamics::geometry::definition::AircraftDefinition;
 use morph_dynamics::geometry::Reference;
 use morph_dynamics::nalgebra::Vector3;
-use morph_dynamics::panel::coupled::{CouplingOptions, UnsteadyInTheLoop};
-use morph_dynamics::panel::database::{self, DatabaseOptions};
-use morph_dynamics::panel::in_the_loop::{LatticeInTheLoop, LoopOptions};
-use morph_dynamics::panel::unsteady::{MorphingMotion, UnsteadyLattice, UvlmOptions};
+use morph_dynamics::panel::flight::coupled::{CouplingOptions, UnsteadyInTheLoop};
+use morph_dynamics::panel::flight::database::{self, DatabaseOptions};
+use morph_dynamics::panel::flight::in_the_loop::{LatticeInTheLoop, LoopOptions};
+use morph_dynamics::panel::flight::morphing::MorphingMotion;
+use morph_dynamics::panel::unsteady::{UnsteadyLattice, UvlmOptions};
 use morph_dynamics::panel::{FlowCondition, SurfaceMotion, VlmOptions, VortexCore, VortexLattice};
 use rayon::prelude::*;
 use std::error::Error;
@@ -73,8 +74,6 @@ const WAKE_ROWS: usize = 20;
 const UNSTEADY_FLIGHTS_UP_TO: f64 = 4.0;
 /// The steady lattices and the tables are sampled every this many unsteady steps.
 const SAMPLE_EVERY: usize = 2;
-/// The unsteady lattice's core, as the steady lattice's default.
-const CORE: f64 = 1e-4;
 const FULL_SWEEP_DEG: f64 = 30.0;
 
 fn main() -> Result<()> {
@@ -249,7 +248,7 @@ fn coefficients(
     let reference = Reference { area, chord, span, point: cg0 };
     let motion = MorphingMotion::new(file, morphing, &["wing"], trimmed.alpha)?;
     let options = UvlmOptions::new(speed).with_density(density).with_step(UVLM_STEP).with_max_wake_rows(WAKE_ROWS);
-    let mut wing = UnsteadyLattice::new(motion.clone(), reference, options.with_core(CORE))?;
+    let mut wing = UnsteadyLattice::new(motion.clone(), reference, options.with_core(VortexCore::DEFAULT))?;
     let history = wing.run_for(MORPH_START + duration + 0.5)?;
     let end = MORPH_START + duration;
     let mut rows = Vec::new();
@@ -273,8 +272,7 @@ fn coefficients(
         let wing_lattice = |q: &[f64]| motion.lattice(q, cg);
         let surface_motion = SurfaceMotion::of_shape_change(wing_lattice, p, morphing.rates_at(t).values())?;
         let r = Reference { point: cg, ..reference };
-        let steady =
-            VortexLattice::new(wing_lattice(p)?, r, VlmOptions::default().with_core(VortexCore::Uniform(CORE)))?;
+        let steady = VortexLattice::new(wing_lattice(p)?, r, VlmOptions::default().with_core(VortexCore::DEFAULT))?;
         let flow = FlowCondition { density, ..FlowCondition::new(speed, trimmed.alpha) };
         let pair = |c: &morph_dynamics::panel::Coefficients| [c.lift, c.pitch];
         let frozen = pair(&steady.solve(&flow)?.total.coefficients);

@@ -37,7 +37,7 @@ use morph_dynamics::dynamics::table::{Axis, Grid};
 use morph_dynamics::geometry::definition::{AircraftDefinition, ControlDefinition, MorphParameter, Value};
 use morph_dynamics::geometry::{Airfoil, Lattice, LiftingSurface, Naca4, Reference, Spacing, TelescopingWing};
 use morph_dynamics::nalgebra::{Vector1, Vector3};
-use morph_dynamics::panel::database::{self, DatabaseOptions};
+use morph_dynamics::panel::flight::database::{self, DatabaseOptions};
 use morph_dynamics::panel::{FlowCondition, VlmOptions, VortexLattice};
 
 /// The default aircraft's cruise: 60 ft/s at 200 ft.

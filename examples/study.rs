@@ -29,7 +29,7 @@ use morph_dynamics::dynamics::morph::Morphing;
 use morph_dynamics::dynamics::scenario::{fly, Scenario};
 use morph_dynamics::dynamics::schedule::{Profile, Schedule};
 use morph_dynamics::geometry::definition::AircraftDefinition;
-use morph_dynamics::panel::database::{self, DatabaseOptions, Method};
+use morph_dynamics::panel::flight::database::{self, DatabaseOptions, Method};
 use std::error::Error;
 use std::fmt::Write as _;
 use std::path::Path;

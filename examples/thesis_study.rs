@@ -45,7 +45,7 @@ use morph_dynamics::dynamics::scenario::{self, ControlLaw, Scenario};
 use morph_dynamics::dynamics::table::{Bounds, CoefficientTables};
 use morph_dynamics::geometry::definition::AircraftDefinition;
 use morph_dynamics::nalgebra::{Complex, DMatrix, DVector};
-use morph_dynamics::panel::database::{self, DatabaseOptions};
+use morph_dynamics::panel::flight::database::{self, DatabaseOptions};
 use std::error::Error;
 use std::fmt::Write as _;
 use std::path::Path;

@@ -16,7 +16,7 @@ use morph_dynamics::dynamics::nalgebra::Vector3;
 use morph_dynamics::dynamics::table::{Axis, Bounds, CoefficientTables, Grid};
 use morph_dynamics::geometry::definition::{AircraftDefinition, ControlDefinition, MorphParameter, Value};
 use morph_dynamics::geometry::{GeometryError, Lattice};
-use morph_dynamics::panel::database::{self, DatabaseOptions, Method};
+use morph_dynamics::panel::flight::database::{self, DatabaseOptions, Method};
 use morph_dynamics::panel::{FlowCondition, VlmOptions, VortexLattice};
 use proptest::prelude::*;
 
@@ -137,7 +137,7 @@ fn the_defined_aircraft_trims_and_has_its_modes() {
         TrimTarget { airspeed: def.cruise.speed, altitude: def.cruise.altitude, flight_path_angle: 0.0, time: 0.0 };
     let t = trim(&aircraft, &target, &TrimBounds::default()).unwrap();
     let dx = aircraft.derivative(0.0, &t.state, &t.controls).unwrap();
-    assert!(dx.fixed_rows::<6>(0).amax() < 1e-8, "{dx}");
+    assert!(dx.fixed_rows::<6>(0).amax() < 1e-8, "{dx} at {:?}", t.state);
     let states = ["u", "v", "w", "p", "q", "r", "phi", "theta"];
     let full = linearize_six_dof(&aircraft, &t.state, &t.controls, 0.0, Positions::Dropped, Scheme::Central).unwrap();
     let modes = modes_by_states(&full.select(&states, &["elevator"]).unwrap().a, &states).unwrap();

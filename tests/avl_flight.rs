@@ -11,7 +11,7 @@ use morph_dynamics::dynamics::aero::AeroInput;
 use morph_dynamics::dynamics::morph::MorphState;
 use morph_dynamics::geometry::{AvlGeometry, AvlMass};
 use morph_dynamics::nalgebra::Vector3;
-use morph_dynamics::panel::flight::{apparent_mass, avl_aircraft, ApparentMass, TRIM_ALPHA, TRIM_ELEVATOR};
+use morph_dynamics::panel::flight::avl::{apparent_mass, avl_aircraft, ApparentMass, TRIM_ALPHA, TRIM_ELEVATOR};
 use std::path::Path;
 
 const MASS: &str = "\

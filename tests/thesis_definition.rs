@@ -13,7 +13,7 @@ use morph_dynamics::dynamics::morph::{MorphState, Morphing};
 use morph_dynamics::dynamics::schedule::{Profile, Schedule};
 use morph_dynamics::dynamics::table::CoefficientTables;
 use morph_dynamics::geometry::definition::AircraftDefinition;
-use morph_dynamics::panel::database;
+use morph_dynamics::panel::flight::database;
 use std::collections::BTreeMap;
 use std::sync::OnceLock;
 

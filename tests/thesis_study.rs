@@ -16,7 +16,7 @@ use morph_dynamics::dynamics::schedule::Schedule;
 use morph_dynamics::dynamics::table::Grid;
 use morph_dynamics::geometry::definition::AircraftDefinition;
 use morph_dynamics::nalgebra::Complex;
-use morph_dynamics::panel::database::{self, DatabaseOptions};
+use morph_dynamics::panel::flight::database::{self, DatabaseOptions};
 use std::sync::OnceLock;
 
 /// The default aircraft's cruise: 60 ft/s at 200 ft.

@@ -4,7 +4,7 @@ use morph_dynamics_core::DynamicsError;
 use thiserror::Error;
 
 /// Everything that can go wrong in trim, linearisation, modal analysis or pole placement.
-#[derive(Debug, Clone, PartialEq, Error)]
+#[derive(Debug, Clone, Error)]
 #[non_exhaustive]
 pub enum ControlError {
     /// The model could not be evaluated.

@@ -81,8 +81,7 @@ fn the_six_degree_of_freedom_model_gives_the_books_roots() {
         [d[0] * i / (q * s * b), d[1] * 2.0 * u0 * i / (q * s * b * b), d[2] * 2.0 * u0 * i / (q * s * b * b)]
     };
     let (l, n) = (roll(L, ix), roll(N, iz));
-    // The model's side force is wind-axis; the book's stability-axis C_Yβ is it less C_D (the drag
-    // turns with the sideslip).
+    // The model's side force is along body y, the book's stability-axis C_Yβ as printed.
     let cd = 0.05;
     let of = Coefficient::of;
     let constants = [
@@ -92,7 +91,7 @@ fn the_six_degree_of_freedom_model_gives_the_books_roots() {
         (of(Load::Pitch, Variable::Alpha), -0.683),
         (of(Load::Pitch, Variable::PitchRate), -9.96),
         (of(Load::Pitch, Variable::Control(0)), -0.923),
-        (of(Load::Side, Variable::Beta), Y_V * mass * u0 / (q * s) + cd),
+        (of(Load::Side, Variable::Beta), Y_V * mass * u0 / (q * s)),
         (of(Load::Roll, Variable::Beta), l[0]),
         (of(Load::Roll, Variable::RollRate), l[1]),
         (of(Load::Roll, Variable::YawRate), l[2]),

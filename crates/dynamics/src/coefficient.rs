@@ -4,19 +4,23 @@
 //! A coefficient's text name is the load's symbol and the variable's suffix: `CL0`, `CL_alpha`,
 //! `Cm_q`, `Cn_beta`, `Cl_delta_aileron` (controls by their channel name), and `S_ref`, `c_ref`,
 //! `b_ref` for the reference quantities. Rates are per the non-dimensional rates
-//! $\hat p = pb/2V$, $\hat q = q\bar c/2V$, $\hat r = rb/2V$; angles and deflections per radian.
+//! $\hat p = p_s b/2V$, $\hat q = q\bar c/2V$, $\hat r = r_s b/2V$, the roll and yaw rates about the
+//! stability axes as AVL takes them; angles and deflections per radian. The loads are in AVL's
+//! convention ([`Load`]).
 
 use std::fmt;
 
-/// One of the six load coefficients: lift, drag and side force along the wind axes, and the roll,
-/// pitch and yaw moments in stability axes.
+/// One of the six load coefficients, in AVL's and the stability-derivative literature's
+/// convention: lift and drag along the wind axes, the side force along the body y axis, and the
+/// roll, pitch and yaw moments in stability axes ([`crate::aero::loads_from_coefficients`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Load {
     /// $C_L$, `CL`.
     Lift,
     /// $C_D$, `CD`.
     Drag,
-    /// $C_Y$, `CY`.
+    /// $C_Y$, `CY`: the force along the body y axis (AVL's `CY`, a textbook's stability-axis
+    /// $C_Y$), not the wind-axis crosswind force, which is $(C_Y + C_D\sin\beta)/\cos\beta$.
     Side,
     /// $C_l$, `Cl`.
     Roll,

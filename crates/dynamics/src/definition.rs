@@ -1,7 +1,7 @@
 //! Flight from an aircraft definition ([`morph_geometry::definition`]): its body of moving parts
 //! tied to the same morph schedules as its aerodynamics, its propulsion, and the six-degree-of-
 //! freedom aircraft, with the geometry's axes (x aft, z up) turned into the body's (x forward,
-//! z down) in this one place.
+//! z down) by [`morph_geometry::axes`].
 
 use crate::aero::{AeroModel, CHANNELS};
 use crate::aircraft::{Aircraft, InertiaModel, Propulsion};
@@ -12,14 +12,9 @@ use crate::morph::{MorphState, Morphing};
 use crate::schedule::Schedule;
 use crate::table::CoefficientTables;
 use crate::units::STANDARD_GRAVITY;
+use morph_geometry::axes::flip as to_body;
 use morph_geometry::definition::AircraftDefinition;
 use nalgebra::{Matrix3, Vector3};
-
-/// A geometry-axes vector (x aft, y right, z up) in body axes (x forward, y right, z down).
-#[inline]
-pub fn to_body(v: Vector3<f64>) -> Vector3<f64> {
-    Vector3::new(-v.x, v.y, -v.z)
-}
 
 /// The morph state of parameter values given by name, the others at their defaults; an error for
 /// a name the definition does not have.
@@ -45,7 +40,7 @@ fn index(definition: &AircraftDefinition, name: &str) -> Result<usize> {
         .parameters
         .iter()
         .position(|p| p.name == name)
-        .ok_or_else(|| DynamicsError::Aerodynamics(format!("the aircraft has no morph parameter {name:?}")))
+        .ok_or_else(|| DynamicsError::UnknownParameter(name.to_string()))
 }
 
 /// The body of the definition's masses, each sliding with its parameter's schedule in `morphing`,

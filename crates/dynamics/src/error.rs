@@ -3,7 +3,7 @@
 use thiserror::Error;
 
 /// Everything that can go wrong in a dynamics model or an integration.
-#[derive(Debug, Clone, PartialEq, Error)]
+#[derive(Debug, Clone, Error)]
 #[non_exhaustive]
 pub enum DynamicsError {
     /// A parameter was outside its valid range (or not finite).
@@ -127,9 +127,13 @@ pub enum DynamicsError {
         /// The rejected step, s.
         step: f64,
     },
-    /// An aerodynamic model could not evaluate its loads (its own error, as text).
-    #[error("aerodynamic model: {0}")]
-    Aerodynamics(String),
+    /// An aerodynamic model could not evaluate its loads: its own error as the source (downcast
+    /// it to the model's error type, e.g. the panel crate's `PanelError`).
+    #[error("aerodynamic model failed: {0}")]
+    Aerodynamics(#[source] std::sync::Arc<dyn std::error::Error + Send + Sync>),
+    /// A morph parameter named that the aircraft does not have.
+    #[error("the aircraft has no morph parameter {0:?}")]
+    UnknownParameter(String),
     /// The system of equations for the accelerations is singular.
     #[error("the mass matrix is singular")]
     SingularMassMatrix,

@@ -39,6 +39,7 @@ pub mod airfoil;
 pub mod avl;
 pub mod avl_mass;
 mod avl_placement;
+pub mod axes;
 pub mod definition;
 pub mod error;
 pub mod lattice;

@@ -108,8 +108,8 @@ fn in_the_loop(c: &mut Criterion) {
     use morph_dynamics_core::scenario::{fly, Scenario};
     use morph_dynamics_core::schedule::Schedule;
     use morph_geometry::definition::AircraftDefinition;
-    use morph_panel::database::{self, DatabaseOptions};
-    use morph_panel::in_the_loop::{Between, LatticeInTheLoop, LoopOptions, Refresh};
+    use morph_panel::flight::database::{self, DatabaseOptions};
+    use morph_panel::flight::in_the_loop::{Between, LatticeInTheLoop, LoopOptions, Refresh};
     let mut group = c.benchmark_group("lattice_in_the_loop_thesis_mav_1s_of_morph");
     group.sample_size(10);
     let file = AircraftDefinition::thesis_mav();

@@ -4,7 +4,7 @@ use morph_geometry::GeometryError;
 use thiserror::Error;
 
 /// Everything that can go wrong while setting up or solving a panel problem.
-#[derive(Debug, Clone, PartialEq, Error)]
+#[derive(Debug, Clone, Error)]
 #[non_exhaustive]
 pub enum PanelError {
     /// The geometry could not be built or panelled.

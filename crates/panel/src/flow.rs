@@ -2,23 +2,19 @@
 //!
 //! Geometry is in AVL's axes (x aft, y right, z up). Flight-mechanics quantities are in body axes
 //! (x forward, y right, z down): the body rates $p, q, r$, and the moments $C_l, C_m, C_n$. A vector
-//! changes between the two by negating its x and z components. The freestream seen by the
+//! changes between the two by negating its x and z components ([`morph_geometry::axes`]). The freestream seen by the
 //! aircraft, in geometry axes, is $V(\cos\alpha\cos\beta,\\,-\sin\beta,\\,\sin\alpha\cos\beta)$, and the
 //! onset flow at a point $\mathbf r$ adds $-\boldsymbol\Omega\times(\mathbf r - \mathbf r_\text{ref})$
 //! for the body's rotation $\boldsymbol\Omega$ about the **reference point**.
 
 use crate::error::{PanelError, Result};
+use morph_geometry::axes::flip;
 use morph_geometry::ControlGroup;
 use nalgebra::{Rotation3, Unit, Vector3};
 use std::collections::BTreeMap;
 
 /// Sea-level density of the International Standard Atmosphere, kg/m³.
 pub const SEA_LEVEL_DENSITY: f64 = 1.225;
-
-/// Converts a vector between geometry axes (x aft, z up) and body axes (x forward, z down).
-pub fn flip(v: Vector3<f64>) -> Vector3<f64> {
-    Vector3::new(-v.x, v.y, -v.z)
-}
 
 /// The state of the flow about the aircraft.
 #[derive(Debug, Clone, PartialEq)]

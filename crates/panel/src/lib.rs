@@ -31,12 +31,9 @@ pub use nalgebra;
 
 pub mod avl_names;
 pub mod biot_savart;
-pub mod coupled;
-pub mod database;
 pub mod error;
 pub mod flight;
 pub mod flow;
-pub mod in_the_loop;
 mod kernel;
 pub mod linear;
 pub mod loads;

@@ -1,7 +1,8 @@
 //! Forces and moments, their coefficients in wind/stability and body axes, and stability derivatives:
 //! the types every solver of this crate returns.
 
-use crate::flow::{flip, lift_direction, wind_direction, FlowCondition};
+use crate::flow::{lift_direction, wind_direction, FlowCondition};
+use morph_geometry::axes::flip;
 use morph_geometry::Reference;
 use nalgebra::Vector3;
 

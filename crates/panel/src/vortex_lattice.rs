@@ -29,12 +29,13 @@
 //! solved with the same factorisation, and differentiate the near-field loads exactly.
 
 use crate::error::{PanelError, Result};
-use crate::flow::{flip, stability_to_body, FlowCondition};
+use crate::flow::{stability_to_body, FlowCondition};
 use crate::kernel::{self, Scratch, Wide, LANES};
 use crate::linear::{check_memory, DenseLu, DEFAULT_MEMORY_LIMIT};
 use crate::loads::{trefftz_drag, trefftz_plane, Coefficients, Frame, Loads, StabilityDerivatives, TrefftzStrip};
 use crate::surface_motion::SurfaceMotion;
 use faer::Mat;
+use morph_geometry::axes::flip;
 use morph_geometry::{Lattice, Reference};
 use nalgebra::Vector3;
 use rayon::prelude::*;
@@ -50,6 +51,18 @@ pub enum VortexCore {
     /// of the vortex's strip and $k$ this fraction (AVL's `VRCORE`, 0.25). The Trefftz plane then has
     /// no core.
     Avl(f64),
+}
+
+impl VortexCore {
+    /// The workspace's default: a uniform core of 10⁻⁴ reference chords, small enough to leave
+    /// the loads unchanged and large enough to keep a point on a segment's line finite.
+    pub const DEFAULT: Self = VortexCore::Uniform(1e-4);
+}
+
+impl Default for VortexCore {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
 }
 
 /// Options of the vortex-lattice solver.
@@ -72,10 +85,10 @@ pub struct VlmOptions {
 }
 
 impl Default for VlmOptions {
-    /// A uniform core of 10⁻⁴ reference chords, the symmetric split, and the leg forces.
+    /// The default core ([`VortexCore::DEFAULT`]), the symmetric split, and the leg forces.
     fn default() -> Self {
         Self {
-            core: VortexCore::Uniform(1e-4),
+            core: VortexCore::DEFAULT,
             use_symmetry: true,
             leg_forces: true,
             memory_limit: DEFAULT_MEMORY_LIMIT,

@@ -7,8 +7,9 @@ use morph_dynamics_core::coefficient::{Coefficient, Load, Variable};
 use morph_dynamics_core::morph::Morphing;
 use morph_dynamics_core::schedule::Schedule;
 use morph_geometry::definition::AircraftDefinition;
-use morph_panel::database::{self, DatabaseOptions};
-use morph_panel::in_the_loop::{Between, LatticeInTheLoop, LoopOptions, Refresh};
+use morph_panel::flight::adapter::to_array;
+use morph_panel::flight::database::{self, DatabaseOptions};
+use morph_panel::flight::in_the_loop::{Between, LatticeInTheLoop, LoopOptions, Refresh};
 use nalgebra::Vector3;
 
 const SPEED: f64 = 18.0;
@@ -145,7 +146,7 @@ fn bad_models_are_refused() {
 
 mod coupled {
     use super::*;
-    use morph_panel::coupled::{CouplingOptions, UnsteadyInTheLoop};
+    use morph_panel::flight::coupled::{CouplingOptions, UnsteadyInTheLoop};
 
     fn options() -> CouplingOptions {
         CouplingOptions { wake_rows: 20, step: 0.04, ..CouplingOptions::default() }
@@ -165,7 +166,7 @@ mod coupled {
             model.loads(&later).unwrap();
         }
         let (increment, rings, wake_rings) = model.increment();
-        assert!(increment.iter().all(|c| c.abs() < 1e-5), "{increment:?}");
+        assert!(to_array(&increment).iter().all(|c| c.abs() < 1e-5), "{increment:?}");
         assert_eq!((rings, wake_rings), (256, 20 * 32));
     }
 
@@ -183,7 +184,7 @@ mod coupled {
             model.loads(&input(0.045, 0.0, 0.0, &morphing, 0.04 * f64::from(k))).unwrap();
         }
         let (increment, ..) = model.increment();
-        assert!(increment[0] < -1e-4 && increment[0] > -1e-3, "{increment:?}");
+        assert!(increment.lift < -1e-4 && increment.lift > -1e-3, "{increment:?}");
         assert!(model.loads(&mid).unwrap().force.z > model.quasi_steady().loads(&mid).unwrap().force.z);
     }
 

@@ -4,6 +4,7 @@
 use morph_geometry::{Lattice, LiftingSurface, MorphParameters, Reference, Spacing};
 use morph_panel::unsteady::theory::{theodorsen_lift, wagner};
 use morph_panel::unsteady::{RigidMotion, SurfaceGrid, UnsteadyLattice, UnsteadyLoads, UvlmOptions, WakeModel};
+use morph_panel::VortexCore;
 use morph_panel::{FlowCondition, VlmOptions, VortexLattice};
 use nalgebra::Complex;
 use nalgebra::Vector3;
@@ -107,7 +108,7 @@ fn a_free_wake_keeps_the_steady_lift_and_stays_finite() {
     // percent from the prescribed wake's.
     let alpha = 5f64.to_radians();
     let run = |wake| {
-        let options = UvlmOptions::new(10.0).with_step(0.05).with_wake(wake).with_core(0.05);
+        let options = UvlmOptions::new(10.0).with_step(0.05).with_wake(wake).with_core(VortexCore::Uniform(0.05));
         let mut w = UnsteadyLattice::new(wing(4.0, 3, 8, alpha), reference(4.0), options).unwrap();
         w.run_for(1.5).unwrap().pop().unwrap().loads.coefficients.lift
     };

@@ -38,13 +38,11 @@
 //! ```
 
 mod grid;
-mod morphing;
 mod motion;
 mod sheet;
 pub mod theory;
 
 pub use grid::SurfaceGrid;
-pub use morphing::{grids_of, FlownMotion, MorphingMotion};
 pub use motion::{Motion, RigidMotion, SurfaceState};
 
 use crate::biot_savart::{reciprocal, segment_relative};
@@ -52,6 +50,7 @@ use crate::error::{PanelError, Result};
 use crate::flow::FlowCondition;
 use crate::linear::{check_memory, DenseLu, DEFAULT_MEMORY_LIMIT};
 use crate::loads::Loads;
+use crate::vortex_lattice::VortexCore;
 use faer::Mat;
 use grid::Rings;
 use morph_geometry::Reference;
@@ -84,8 +83,9 @@ pub struct UvlmOptions {
     pub step: Option<f64>,
     /// How the wake moves.
     pub wake: WakeModel,
-    /// The segments' core radius as a share of the reference chord.
-    pub core: f64,
+    /// The segments' core: [`VortexCore::Uniform`], a share of the reference chord (the unsteady
+    /// lattice has no components, so AVL's core is refused).
+    pub core: VortexCore,
     /// Keep at most this many wake rows behind each surface (the oldest are dropped).
     pub max_wake_rows: Option<usize>,
     /// The most memory the dense matrices and the wake's stored influences may take, bytes.
@@ -94,14 +94,14 @@ pub struct UvlmOptions {
 
 impl UvlmOptions {
     /// Sea-level air at `airspeed`, the default step, a prescribed wake kept whole, and the steady
-    /// lattice's default core (10⁻⁴ reference chords).
+    /// lattice's default core ([`VortexCore::DEFAULT`]).
     pub fn new(airspeed: f64) -> Self {
         Self {
             airspeed,
             density: crate::flow::SEA_LEVEL_DENSITY,
             step: None,
             wake: WakeModel::Prescribed,
-            core: 1e-4,
+            core: VortexCore::DEFAULT,
             max_wake_rows: None,
             memory_limit: DEFAULT_MEMORY_LIMIT,
         }
@@ -122,14 +122,26 @@ impl UvlmOptions {
         Self { wake, ..self }
     }
 
-    /// These options with another core radius (share of the reference chord).
-    pub fn with_core(self, core: f64) -> Self {
+    /// These options with another core.
+    pub fn with_core(self, core: VortexCore) -> Self {
         Self { core, ..self }
     }
 
     /// These options keeping at most `rows` wake rows per surface.
     pub fn with_max_wake_rows(self, rows: usize) -> Self {
         Self { max_wake_rows: Some(rows), ..self }
+    }
+
+    /// The uniform core's share of the reference chord; an error for AVL's core.
+    fn core_share(&self) -> Result<f64> {
+        match self.core {
+            VortexCore::Uniform(share) => Ok(share),
+            _ => Err(PanelError::Flow {
+                name: "core",
+                value: f64::NAN,
+                valid: "a uniform core (the unsteady lattice has no components for AVL's)",
+            }),
+        }
     }
 
     fn check(&self) -> Result<()> {
@@ -145,8 +157,9 @@ impl UvlmOptions {
         if let Some(step) = self.step {
             positive("time step", step)?;
         }
-        if !(self.core.is_finite() && self.core >= 0.0) {
-            return Err(PanelError::Flow { name: "core", value: self.core, valid: "finite and not negative" });
+        let core = self.core_share()?;
+        if !(core.is_finite() && core >= 0.0) {
+            return Err(PanelError::Flow { name: "core", value: core, valid: "finite and not negative" });
         }
         if self.max_wake_rows == Some(0) {
             return Err(PanelError::Flow { name: "max_wake_rows", value: 0.0, valid: "at least 1" });
@@ -334,7 +347,7 @@ impl<M: Motion> UnsteadyLattice<M> {
 
     /// Advances one step and returns the loads at its end.
     pub fn advance(&mut self) -> Result<UnsteadyLoads> {
-        let core2 = (self.options.core * self.reference.chord).powi(2);
+        let core2 = (self.options.core_share()? * self.reference.chord).powi(2);
         let dt = self.step;
         let freestream = Vector3::new(self.options.airspeed, 0.0, 0.0);
 

@@ -1,9 +1,8 @@
 //! Surfaces of an aircraft definition changing shape with its morph schedules: the unsteady
 //! lattice's [`Motion`] of a morphing aircraft at a set attitude in the air frame.
 
-use super::grid::SurfaceGrid;
-use super::motion::{Motion, SurfaceState};
 use crate::error::{PanelError, Result};
+use crate::unsteady::{Motion, SurfaceGrid, SurfaceState};
 use morph_dynamics_core::morph::Morphing;
 use morph_geometry::definition::AircraftDefinition;
 use morph_geometry::{Lattice, VortexPlacement};

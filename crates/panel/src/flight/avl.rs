@@ -27,16 +27,17 @@
 //! On the repository's small plane the short-period, roll and dutch-roll roots are AVL 3.40's
 //! within 0.02 % without apparent mass and within 0.33 % with AVL's (`tests/avl_flight.rs`).
 
+use super::adapter;
 use crate::error::{PanelError, Result};
-use crate::flow::{flip, FlowCondition};
+use crate::flow::FlowCondition;
 use crate::vortex_lattice::{VlmOptions, VortexLattice};
 use morph_dynamics_core::aero::{AeroInput, AeroLoads, AeroModel};
 use morph_dynamics_core::aircraft::{Aircraft, InertiaModel, Propulsion};
 use morph_dynamics_core::body::{Body, Motion, Part};
 use morph_dynamics_core::morph::Morphing;
-use morph_dynamics_core::DynamicsError;
+use morph_geometry::axes::{flip, flip_tensor};
 use morph_geometry::{AvlGeometry, AvlMass, Reference};
-use nalgebra::{Matrix3, Matrix6, Vector3};
+use nalgebra::{Matrix6, Vector3};
 use std::ops::AddAssign;
 
 /// The vortex lattice of an AVL geometry as an aerodynamic model of the flight-dynamics crate:
@@ -44,7 +45,8 @@ use std::ops::AddAssign;
 #[derive(Debug)]
 pub struct LatticeAero {
     model: VortexLattice,
-    elevator: String,
+    /// The elevator, flown by the first surface channel.
+    channels: [String; 1],
     cdp: f64,
     density: f64,
     length_unit: f64,
@@ -70,7 +72,7 @@ impl LatticeAero {
         let l = mass.length_unit;
         Ok(Self {
             model,
-            elevator,
+            channels: [elevator],
             cdp: geometry.cdp,
             density: mass.density,
             length_unit: l,
@@ -80,7 +82,7 @@ impl LatticeAero {
 
     /// The control it trims with.
     pub fn elevator(&self) -> &str {
-        &self.elevator
+        &self.channels[0]
     }
 
     /// The lattice.
@@ -93,27 +95,23 @@ impl LatticeAero {
         Ok(self.model.solve(&self.flow(input))?.total.coefficients.lift)
     }
 
+    /// The flow of an input, in the mass file's air; the lattice's lengths are in the file's
+    /// unit.
     fn flow(&self, input: &AeroInput) -> FlowCondition {
-        // The lattice's lengths are in the file's unit: rates scale so that Ω × r stays the same.
-        let mut flow = FlowCondition { beta: input.beta, ..FlowCondition::new(input.airspeed, input.alpha) };
-        flow.rates = input.rates * self.length_unit;
-        flow.density = self.density;
-        flow.controls.insert(self.elevator.clone(), input.controls.elevator);
-        flow
+        adapter::flow(&self.in_file_air(input), &self.channels, self.length_unit)
+    }
+
+    fn in_file_air(&self, input: &AeroInput) -> AeroInput {
+        AeroInput { density: self.density, ..*input }
     }
 }
 
 impl AeroModel for LatticeAero {
+    /// The lattice's loads with the file's profile drag `CDp` along the relative wind.
     fn loads(&self, input: &AeroInput) -> morph_dynamics_core::Result<AeroLoads> {
-        let solution = self.model.solve(&self.flow(input)).map_err(|e| DynamicsError::Aerodynamics(e.to_string()))?;
-        let q = 0.5 * self.density * input.airspeed * input.airspeed;
-        let [area, chord, span] = self.reference;
-        let [cx, cy, cz, cl, cm, cn] = solution.total.body;
-        // Profile drag along the relative wind (body axes: the air comes from ahead).
-        let wind = input.velocity / input.airspeed;
-        let force = Vector3::new(cx, cy, cz) * (q * area) - wind * (q * area * self.cdp);
-        let moment = Vector3::new(cl * span, cm * chord, cn * span) * (q * area);
-        Ok(AeroLoads { force, moment })
+        let solution = self.model.solve(&self.flow(input)).map_err(adapter::aero_error)?;
+        let c = adapter::with_profile_drag(solution.total.coefficients, self.cdp, input.beta);
+        Ok(adapter::loads(&self.in_file_air(input), self.reference, &c))
     }
 }
 
@@ -143,12 +141,6 @@ pub fn avl_aircraft(geometry: &AvlGeometry, mass: &AvlMass, elevator: Option<&st
         gravity: mass.gravity,
         inertia_model: InertiaModel::Plain,
     })
-}
-
-/// A tensor from AVL's axes (x aft, z up) to body axes (x forward, z down).
-fn flip_tensor(i: &Matrix3<f64>) -> Matrix3<f64> {
-    let t = Matrix3::from_diagonal(&Vector3::new(-1.0, 1.0, -1.0));
-    t * i * t
 }
 
 /// Which apparent mass of the lifting surfaces [`apparent_mass`] gives.

@@ -14,7 +14,7 @@
 //!   wake and no $\partial\Gamma/\partial t$ term (the unsteady lattice, [`crate::unsteady`], has
 //!   both). At the thesis's morph rates the reduced frequency of the shape change is below 0.01.
 //! - The same lattice, centre of gravity, profile drag and reference quantities as a database of
-//!   the same definition ([`crate::database::coefficients`]): at a node shape, without motion,
+//!   the same definition ([`super::database::coefficients`]): at a node shape, without motion,
 //!   its loads are the lattice's own where the table's are their linearisation.
 //! - The definition's constant `coefficients` (for table models without a table of them) are not
 //!   used: the lattice gives every load.
@@ -24,7 +24,7 @@
 //! use morph_dynamics_core::morph::Morphing;
 //! use morph_dynamics_core::schedule::Schedule;
 //! use morph_geometry::definition::AircraftDefinition;
-//! use morph_panel::in_the_loop::{LatticeInTheLoop, LoopOptions};
+//! use morph_panel::flight::in_the_loop::{LatticeInTheLoop, LoopOptions};
 //! use nalgebra::Vector3;
 //!
 //! let file = AircraftDefinition::thesis_mav();
@@ -42,12 +42,13 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+use super::adapter;
 use crate::error::{PanelError, Result};
 use crate::flow::{body_to_stability, FlowCondition};
 use crate::loads::{Coefficients, StabilityDerivatives};
 use crate::surface_motion::SurfaceMotion;
 use crate::vortex_lattice::{VlmOptions, VortexLattice};
-use morph_dynamics_core::aero::{loads_from_coefficients, AeroInput, AeroLoads, AeroModel, Controls, CHANNELS};
+use morph_dynamics_core::aero::{AeroInput, AeroLoads, AeroModel};
 use morph_dynamics_core::morph::Morphing;
 use morph_dynamics_core::DynamicsError;
 use morph_geometry::definition::AircraftDefinition;
@@ -153,7 +154,7 @@ pub struct LatticeInTheLoop {
     definition: AircraftDefinition,
     morphing: Morphing,
     options: LoopOptions,
-    /// The definition's control driven by each surface channel ([`Controls::surface`]).
+    /// The definition's control driven by each surface channel ([`Controls::surface`](morph_dynamics_core::aero::Controls::surface)).
     channels: Vec<String>,
     shapes: Mutex<Vec<Arc<Shape>>>,
     held: Mutex<Option<Held>>,
@@ -174,7 +175,7 @@ impl LatticeInTheLoop {
     /// The model of `definition` flying the morph schedules `morphing` (the aircraft's own, in the
     /// order of the definition's parameters: they give the shape at a [`Refresh::Rate`] update and
     /// the surfaces' velocities). Its controls are flown by the channels of the same names
-    /// ([`CHANNELS`]), then the others in the definition's order ([`Controls::other`]).
+    /// ([`CHANNELS`](morph_dynamics_core::aero::CHANNELS)), then the others in the definition's order ([`Controls::other`](morph_dynamics_core::aero::Controls::other)).
     pub fn new(definition: &AircraftDefinition, morphing: Morphing, options: LoopOptions) -> Result<Self> {
         definition.validate()?;
         if morphing.len() != definition.parameters.len() {
@@ -189,17 +190,7 @@ impl LatticeInTheLoop {
                 return Err(PanelError::Flow { name: "aerodynamic rate", value: hz, valid: "finite and > 0" });
             }
         }
-        let controls = definition.controls();
-        let mut channels: Vec<String> = CHANNELS.iter().map(|c| c.to_string()).collect();
-        channels.extend(controls.iter().filter(|c| !CHANNELS.contains(&c.as_str())).cloned());
-        if channels.len() > Controls::SURFACES {
-            return Err(PanelError::Dynamics(DynamicsError::TooManyChannels {
-                found: channels.len(),
-                most: Controls::SURFACES,
-            }));
-        }
-        // Primary channels the definition lacks fly nothing.
-        let channels = channels.into_iter().map(|c| if controls.contains(&c) { c } else { String::new() }).collect();
+        let channels = adapter::channels(&definition.controls())?;
         Ok(Self::from_parts(definition.clone(), morphing, options, channels))
     }
 
@@ -225,7 +216,7 @@ impl LatticeInTheLoop {
         self.options
     }
 
-    /// The controls this model flies, in the order of [`Controls::surface`] (empty where the
+    /// The controls this model flies, in the order of [`Controls::surface`](morph_dynamics_core::aero::Controls::surface) (empty where the
     /// definition has no control of a primary channel's name).
     pub fn channels(&self) -> impl Iterator<Item = &str> {
         self.channels.iter().map(String::as_str)
@@ -235,25 +226,6 @@ impl LatticeInTheLoop {
     pub fn statistics(&self) -> LoopStatistics {
         let [shapes, solves, evaluations] = self.counts.each_ref().map(|c| c.load(Ordering::Relaxed));
         LoopStatistics { shapes, solves, evaluations }
-    }
-
-    /// The flow of an input, its controls by name.
-    fn flow(&self, input: &AeroInput) -> FlowCondition {
-        let mut flow = FlowCondition {
-            airspeed: input.airspeed,
-            alpha: input.alpha,
-            beta: input.beta,
-            rates: input.rates,
-            density: input.density,
-            ..FlowCondition::default()
-        };
-        for (k, name) in self.channels.iter().enumerate() {
-            let deflection = input.controls.surface(k);
-            if !name.is_empty() && deflection != 0.0 {
-                flow.controls.insert(name.clone(), deflection);
-            }
-        }
-        flow
     }
 
     /// The shape (values and rates) an evaluation at `input` sees, and the update slot it is in.
@@ -362,18 +334,15 @@ impl AeroModel for LatticeInTheLoop {
         let evaluate = || -> Result<([f64; 3], Coefficients)> {
             let (values, rates, slot) = self.shape_at(input);
             let shape = self.shape(&values, &rates)?;
-            let flow = self.flow(input);
+            let flow = adapter::flow(input, &self.channels, 1.0);
             let c = match (self.options.refresh, self.options.between) {
                 (Refresh::EveryEvaluation, _) | (_, Between::Solve) => self.solve(&shape, &flow)?,
                 _ => self.at_update(slot, &shape, &flow)?,
             };
             Ok((shape.reference, c))
         };
-        let (reference, c) = evaluate().map_err(|e| DynamicsError::Aerodynamics(e.to_string()))?;
-        Ok(loads_from_coefficients(
-            input,
-            reference,
-            [c.lift, c.drag + self.definition.cd0, c.side, c.roll, c.pitch, c.yaw],
-        ))
+        let (reference, c) = evaluate().map_err(adapter::aero_error)?;
+        let c = adapter::with_profile_drag(c, self.definition.cd0, input.beta);
+        Ok(adapter::loads(input, reference, &c))
     }
 }

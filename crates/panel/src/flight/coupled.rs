@@ -22,16 +22,17 @@
 //!   each evaluation's dynamic pressure. The wake is convected straight aft in the air frame (small
 //!   disturbances of the flight path).
 
+use super::adapter;
+use super::in_the_loop::{LatticeInTheLoop, LoopOptions};
+use super::morphing::{FlownMotion, MorphingMotion};
 use crate::error::{PanelError, Result};
 use crate::flow::FlowCondition;
-use crate::in_the_loop::{LatticeInTheLoop, LoopOptions};
 use crate::loads::Coefficients;
 use crate::surface_motion::SurfaceMotion;
-use crate::unsteady::{FlownMotion, MorphingMotion, UnsteadyLattice, UvlmOptions};
+use crate::unsteady::{UnsteadyLattice, UvlmOptions};
 use crate::vortex_lattice::{VlmOptions, VortexCore, VortexLattice};
-use morph_dynamics_core::aero::{loads_from_coefficients, AeroInput, AeroLoads, AeroModel};
+use morph_dynamics_core::aero::{AeroInput, AeroLoads, AeroModel};
 use morph_dynamics_core::morph::Morphing;
-use morph_dynamics_core::DynamicsError;
 use morph_geometry::definition::AircraftDefinition;
 use morph_geometry::Reference;
 use nalgebra::Vector3;
@@ -48,14 +49,14 @@ pub struct CouplingOptions {
     pub wake_rows: usize,
     /// Time the wake is shed before the flight starts, s.
     pub settle: f64,
-    /// The segments' core, as a share of the reference chord.
-    pub core: f64,
+    /// The segments' core, the steady and the unsteady lattice's.
+    pub core: VortexCore,
 }
 
 impl Default for CouplingOptions {
     /// The wing alone, a 0.02 s step, 40 wake rows, a second to settle, the steady lattice's core.
     fn default() -> Self {
-        Self { surfaces: vec!["wing".into()], step: 0.02, wake_rows: 40, settle: 1.0, core: 1e-4 }
+        Self { surfaces: vec!["wing".into()], step: 0.02, wake_rows: 40, settle: 1.0, core: VortexCore::DEFAULT }
     }
 }
 
@@ -65,8 +66,8 @@ impl Default for CouplingOptions {
 struct Coupling {
     wake: UnsteadyLattice<FlownMotion>,
     next: f64,
-    increment: [f64; 6],
-    offset: [f64; 6],
+    increment: Coefficients,
+    offset: Coefficients,
     steady: Option<Steady>,
 }
 
@@ -140,8 +141,8 @@ impl UnsteadyInTheLoop {
             coupling: Mutex::new(Coupling {
                 wake,
                 next: start.time + step,
-                increment: [0.0; 6],
-                offset: [0.0; 6],
+                increment: Coefficients::default(),
+                offset: Coefficients::default(),
                 steady: None,
             }),
         };
@@ -157,16 +158,18 @@ impl UnsteadyInTheLoop {
         &self.quasi
     }
 
-    /// The increment in force (CL, CD, CY, Cl, Cm, Cn on the start's reference), and the unsteady
+    /// The increment in force (coefficients on the start's reference), and the unsteady
     /// lattice's rings and wake rings.
-    pub fn increment(&self) -> ([f64; 6], usize, usize) {
-        self.coupling.lock().map_or(([0.0; 6], 0, 0), |c| (c.increment, c.wake.rings(), c.wake.wake_rings()))
+    pub fn increment(&self) -> (Coefficients, usize, usize) {
+        self.coupling
+            .lock()
+            .map_or((Coefficients::default(), 0, 0), |c| (c.increment, c.wake.rings(), c.wake.wake_rings()))
     }
 
     /// The unsteady lattice's coefficients less the steady lattice's of the same rings at flight
     /// time `t`, angle of attack `alpha` and pitch rate `q` (the steady lattice kept in `c` while
     /// the shape holds).
-    fn departure(&self, c: &mut Coupling, unsteady: &Coefficients, t: f64, alpha: f64, q: f64) -> Result<[f64; 6]> {
+    fn departure(&self, c: &mut Coupling, unsteady: &Coefficients, t: f64, alpha: f64, q: f64) -> Result<Coefficients> {
         let (state, rates) = (self.morphing.at(t), self.morphing.rates_at(t));
         let (p, rates) = (state.values(), rates.values());
         let key: Vec<u64> = p.iter().chain(rates).map(|v| v.to_bits()).collect();
@@ -175,7 +178,7 @@ impl UnsteadyInTheLoop {
             let cg = shape.definition().centre_of_gravity(p)?;
             let lattice_at = |values: &[f64]| shape.lattice(values, cg);
             let motion = SurfaceMotion::of_shape_change(lattice_at, p, rates)?;
-            let options = VlmOptions::default().with_core(VortexCore::Uniform(self.options.core));
+            let options = VlmOptions::default().with_core(self.options.core);
             let model = VortexLattice::new(lattice_at(p)?, Reference { point: cg, ..self.reference }, options)?;
             c.steady = Some(Steady { key, model, motion });
         }
@@ -186,20 +189,18 @@ impl UnsteadyInTheLoop {
             ..FlowCondition::new(self.airspeed, alpha)
         };
         let s = steady.model.solve_moving(&flow, &steady.motion)?.total.coefficients;
-        let u = unsteady;
-        Ok([u.lift - s.lift, u.drag - s.drag, u.side - s.side, u.roll - s.roll, u.pitch - s.pitch, u.yaw - s.yaw])
+        Ok(unsteady.plus(s.scaled(-1.0)))
     }
 
     /// Advances the unsteady lattice through every step due by `input`'s time, at its flow.
-    fn catch_up(&self, input: &AeroInput) -> Result<[f64; 6]> {
+    fn catch_up(&self, input: &AeroInput) -> Result<Coefficients> {
         let mut c = self.coupling.lock().map_err(|_| PanelError::Poisoned("the coupling"))?;
         while input.time >= c.next - 1e-9 * self.options.step {
             let t = c.next;
             c.wake.motion().set(input.alpha, input.rates.y);
             let loads = c.wake.advance()?;
             let d = self.departure(&mut c, &loads.loads.coefficients, t, input.alpha, input.rates.y)?;
-            let offset = c.offset;
-            c.increment = std::array::from_fn(|k| d[k] - offset[k]);
+            c.increment = d.plus(c.offset.scaled(-1.0));
             c.next = t + self.options.step;
         }
         Ok(c.increment)
@@ -210,9 +211,9 @@ impl AeroModel for UnsteadyInTheLoop {
     /// The lattice in the loop's loads plus the unsteady increment of the last step due.
     fn loads(&self, input: &AeroInput) -> morph_dynamics_core::Result<AeroLoads> {
         let quasi = self.quasi.loads(input)?;
-        let increment = self.catch_up(input).map_err(|e| DynamicsError::Aerodynamics(e.to_string()))?;
+        let increment = self.catch_up(input).map_err(adapter::aero_error)?;
         let r = &self.reference;
-        let extra = loads_from_coefficients(input, [r.area, r.chord, r.span], increment);
+        let extra = adapter::loads(input, [r.area, r.chord, r.span], &increment);
         Ok(AeroLoads { force: quasi.force + extra.force, moment: quasi.moment + extra.moment })
     }
 }

@@ -4,10 +4,14 @@
 //! At every node the definition's geometry is solved about that shape's centre of gravity, and
 //! the coefficients of all six loads are tabulated — their values with every variable zero and
 //! their derivatives per α, β, $\hat p$, $\hat q$, $\hat r$ and per radian of each control — with
-//! the reference area, chord and span. $C_{D0}$ and $C_{D\alpha}$ are the tangent of the induced
-//! drag at the linearisation angle, plus the definition's profile drag. Nodes are independent, so
+//! the reference area, chord and span, in the flight model's convention (the solvers', see
+//! [`super::adapter`]). $C_{D0}$ and $C_{D\alpha}$ are the tangent of the induced drag at the
+//! linearisation angle, plus the definition's profile drag, which acts along the wind and so adds
+//! its share to $C_{Y\beta}$ ([`adapter::profile_drag_per_beta`]). The lattice is the default
+//! one ([`VlmOptions::default`], a uniform core of [`crate::VortexCore::DEFAULT`]). Nodes are independent, so
 //! a grid builds in parallel, or in shards on many machines ([`build_shard`], [`merge`]).
 
+use super::adapter;
 use crate::error::{PanelError, Result};
 use crate::flow::FlowCondition;
 use crate::loads::{Coefficients, StabilityDerivatives};
@@ -76,6 +80,10 @@ pub fn grid(definition: &AircraftDefinition) -> Result<Grid> {
 const FLOW: [Variable; 5] =
     [Variable::Alpha, Variable::Beta, Variable::RollRate, Variable::PitchRate, Variable::YawRate];
 
+/// The position of β in [`FLOW`].
+const FLOW_BETA: usize = 1;
+const _: () = assert!(matches!(FLOW[FLOW_BETA], Variable::Beta));
+
 /// The tabulated coefficients of a definition: the six loads' values and their flow derivatives,
 /// each control's derivatives (control `k` in the order of [`AircraftDefinition::controls`]), and
 /// the reference quantities.
@@ -91,14 +99,7 @@ pub fn keys(definition: &AircraftDefinition) -> Vec<Coefficient> {
 }
 
 fn of(c: &Coefficients, load: Load) -> f64 {
-    match load {
-        Load::Lift => c.lift,
-        Load::Drag => c.drag,
-        Load::Side => c.side,
-        Load::Roll => c.roll,
-        Load::Pitch => c.pitch,
-        Load::Yaw => c.yaw,
-    }
+    adapter::to_array(c)[load.index()]
 }
 
 /// The coefficients of one shape (parameter values `p`), in the order of [`keys`].
@@ -163,6 +164,11 @@ fn row(
             _ => of(zero, load),
         });
         out.extend(flow.iter().map(|c| of(c, load)));
+        if load == Load::Side {
+            // C_Yβ: the profile drag's share along body y.
+            let k = out.len() - flow.len() + FLOW_BETA;
+            out[k] += adapter::profile_drag_per_beta(definition.cd0);
+        }
         out.extend(
             controls.iter().map(|name| d.controls.iter().find(|(n, _)| n == name).map_or(0.0, |(_, c)| of(c, load))),
         );
