@@ -144,42 +144,32 @@ pub trait AeroModel {
     fn loads(&self, input: &AeroInput) -> Result<AeroLoads>;
 }
 
-/// sin α, cos α and the velocity's length in the x–z plane, from the input's velocity itself,
-/// without transcendental functions.
+/// sin α and cos α of the input's velocity itself, without transcendental functions.
 #[inline(always)]
 #[allow(clippy::imprecise_flops)] // hypot's care for overflow costs more than the whole kernel here
-fn sin_cos_alpha(input: &AeroInput) -> (f64, f64, f64) {
+fn sin_cos_alpha(input: &AeroInput) -> (f64, f64) {
     let v = &input.velocity;
     let uw = (v.x * v.x + v.z * v.z).sqrt();
-    let (sa, ca) = if uw > 0.0 { (v.z / uw, v.x / uw) } else { input.alpha.sin_cos() };
-    (sa, ca, uw)
+    if uw > 0.0 {
+        (v.z / uw, v.x / uw)
+    } else {
+        input.alpha.sin_cos()
+    }
 }
 
 /// Body-axis force and moment from the coefficients $[C_L, C_D, C_Y, C_l, C_m, C_n]$ in the
-/// convention of [`Load`]: the force's components along the lift
-/// direction $\hat z_s$ (stability z, upward), the wind $\hat x_w$ and the body y axis, and the
-/// stability-axis moments.
-///
-/// The three directions are not orthogonal once $\beta \ne 0$ (the wind has a y component), so the
-/// force is not their weighted sum: with the stability axes $(\hat x_s, \hat y, \hat z_s)$,
-/// $$\mathbf F / qS = -\frac{C_D + C_Y\sin\beta}{\cos\beta}\,\hat x_s + C_Y\,\hat y - C_L\,\hat z_s,$$
-/// whose projections on $-\hat x_w$, $\hat y$ and $-\hat z_s$ are $C_D$, $C_Y$ and $C_L$. This is
-/// the inverse of how the solvers reduce a force to coefficients, so a solver's coefficients give
-/// back its body force exactly.
+/// convention of [`Load`]: the force's components along the stability axes (the body axes
+/// turned by α about y), $\mathbf F/qS = -C_D\,\hat x_s + C_Y\,\hat y - C_L\,\hat z_s$, and the
+/// moments about them. This is AVL's convention and the solvers': a solver's coefficients give
+/// back its body force exactly at any sideslip.
 #[inline]
 pub fn loads_from_coefficients(input: &AeroInput, reference: [f64; 3], c: [f64; 6]) -> AeroLoads {
     let [area, chord, span] = reference;
     let qs = input.dynamic_pressure() * area;
     let [cl, cd, cy, roll, pitch, yaw] = c;
-    let v = &input.velocity;
-    let (sa, ca, uw) = sin_cos_alpha(input);
-    // cos β floored: at β = ±90° the drag and the side force are one direction.
-    let (sb, cb) = (v.y / input.airspeed, (uw / input.airspeed).max(1e-12));
-    let (lift, side) = (cl * qs, cy * qs);
-    // The force along the stability x axis (forward), from the drag along the wind.
-    let axial = -(cd * qs + side * sb) / cb;
-    let force = Vector3::new(axial * ca + lift * sa, side, axial * sa - lift * ca);
-    // Stability-axis roll and yaw moments to body axes.
+    let (sa, ca) = sin_cos_alpha(input);
+    let (lift, drag) = (cl * qs, cd * qs);
+    let force = Vector3::new(-drag * ca + lift * sa, cy * qs, -drag * sa - lift * ca);
     let (l_s, n_s) = (roll * qs * span, yaw * qs * span);
     let moment = Vector3::new(l_s * ca - n_s * sa, pitch * qs * chord, l_s * sa + n_s * ca);
     AeroLoads { force, moment }
@@ -441,7 +431,7 @@ fn coefficients_of(i: &AeroInput, d: &Dense) -> [f64; 6] {
     let q_hat = i.rates.y * chord / (2.0 * i.airspeed);
     // Roll and yaw rates about the stability axes (the body axes turned by α about y), as the
     // solvers and AVL take their derivatives: p_s = p cos α + r sin α, r_s = −p sin α + r cos α.
-    let (sa, ca, _) = sin_cos_alpha(i);
+    let (sa, ca) = sin_cos_alpha(i);
     let (p_s, r_s) = (i.rates.x * ca + i.rates.z * sa, -i.rates.x * sa + i.rates.z * ca);
     let (p_hat, r_hat) = (p_s * span / (2.0 * i.airspeed), r_s * span / (2.0 * i.airspeed));
     let c = &i.controls;
@@ -509,8 +499,8 @@ mod tests {
         assert!(matches!(five, Err(DynamicsError::TooManyChannels { found: 8, most: 7 })), "{five:?}");
     }
 
-    /// At a sideslip the loads' projections on the drag, body-y and lift directions are the
-    /// coefficients given: the side force is along body y, as the solvers and AVL give it.
+    /// At a sideslip the loads' projections on the stability axes are the coefficients given: the
+    /// drag along stability x and the side force along body y, as the solvers and AVL give them.
     #[test]
     fn coefficients_are_projections_at_a_sideslip() {
         let velocity = Vector3::new(15.0, 3.0, 1.5);
@@ -520,10 +510,9 @@ mod tests {
         let c = [0.6, 0.04, -0.1, 0.01, -0.02, 0.03];
         let loads = loads_from_coefficients(&input, [1.0, 1.0, 1.0], c);
         let qs = input.dynamic_pressure();
-        let wind = velocity.normalize();
         let (sa, ca) = input.alpha.sin_cos();
         let up = Vector3::new(sa, 0.0, -ca);
-        assert_relative_eq!(-loads.force.dot(&wind) / qs, c[1], epsilon = 1e-14);
+        assert_relative_eq!(-loads.force.dot(&Vector3::new(ca, 0.0, sa)) / qs, c[1], epsilon = 1e-14);
         assert_relative_eq!(loads.force.y / qs, c[2], epsilon = 1e-14);
         assert_relative_eq!(loads.force.dot(&up) / qs, c[0], epsilon = 1e-14);
         // Stability-axis moments: roll about (cos α, 0, sin α), yaw about (−sin α, 0, cos α).

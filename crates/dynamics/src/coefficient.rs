@@ -11,16 +11,17 @@
 use std::fmt;
 
 /// One of the six load coefficients, in AVL's and the stability-derivative literature's
-/// convention: lift and drag along the wind axes, the side force along the body y axis, and the
-/// roll, pitch and yaw moments in stability axes ([`crate::aero::loads_from_coefficients`]).
+/// convention: every one in stability axes (the body axes turned by α about y), the drag along
+/// stability x, the side force along the body y axis, the lift along stability z, and the roll,
+/// pitch and yaw moments about them ([`crate::aero::loads_from_coefficients`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Load {
     /// $C_L$, `CL`.
     Lift,
-    /// $C_D$, `CD`.
+    /// $C_D$, `CD`: the force along stability x (at a sideslip, not the force along the wind).
     Drag,
     /// $C_Y$, `CY`: the force along the body y axis (AVL's `CY`, a textbook's stability-axis
-    /// $C_Y$), not the wind-axis crosswind force, which is $(C_Y + C_D\sin\beta)/\cos\beta$.
+    /// $C_Y$), not the wind-axis crosswind force.
     Side,
     /// $C_l$, `Cl`.
     Roll,

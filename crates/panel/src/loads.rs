@@ -1,20 +1,24 @@
 //! Forces and moments, their coefficients in wind/stability and body axes, and stability derivatives:
 //! the types every solver of this crate returns.
 
-use crate::flow::{lift_direction, wind_direction, FlowCondition};
+#[cfg(doc)]
+use crate::flow::wind_direction;
+use crate::flow::{lift_direction, FlowCondition};
 use morph_geometry::axes::flip;
 use morph_geometry::Reference;
 use nalgebra::Vector3;
 
-/// Force and moment coefficients: lift and drag in wind axes, side force along the y axis;
-/// rolling and yawing moments in stability axes; pitching moment (AVL's `CL`, `CD`, `CY`, `Cl'`,
-/// `Cm`, `Cn'`). Moments are about the reference point, positive right wing
+/// Force and moment coefficients in stability axes (the body axes turned by α about y, not by β):
+/// drag along stability x, side force along y, lift along stability z; rolling and yawing moments
+/// about stability x and z; pitching moment (AVL's `CD`, `CY`, `CL`, `Cl'`, `Cm`, `Cn'`). At a
+/// sideslip the drag is thus not the force along the wind (whose share along y is in $C_Y$); the
+/// Trefftz plane's drag is. Moments are about the reference point, positive right wing
 /// down, nose up and nose right.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Coefficients {
     /// $C_L$.
     pub lift: f64,
-    /// $C_D$.
+    /// $C_D$, the force along stability x (aft).
     pub drag: f64,
     /// $C_Y$, the force along the y axis (positive to the right; body and stability axes share it,
     /// as AVL's $C_Y$).
@@ -53,7 +57,11 @@ impl Coefficients {
     }
 }
 
-/// Wind and stability directions at given angles, or their derivatives with respect to one angle.
+/// The stability axes at given angles, or their derivatives with respect to one angle: the
+/// directions of drag (stability x, aft), side force (y) and lift (stability z, up) in geometry
+/// axes, and the stability x and z axes in body axes for the moments. AVL's (its `aero.f`):
+/// $C_D = C_X\cos\alpha + C_Z\sin\alpha$, with no turn by β, so the three are orthogonal at any
+/// sideslip and a force is their weighted sum.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Frame {
     drag: Vector3<f64>,
@@ -67,21 +75,24 @@ pub(crate) struct Frame {
 }
 
 impl Frame {
-    pub fn new(alpha: f64, beta: f64) -> Self {
-        let (drag, lift) = (wind_direction(alpha, beta), lift_direction(alpha));
+    pub fn new(alpha: f64, _beta: f64) -> Self {
         let (s, c) = alpha.sin_cos();
-        Self { drag, lift, side: Vector3::y(), x_s: Vector3::new(c, 0.0, s), z_s: Vector3::new(-s, 0.0, c), pitch: 1.0 }
+        Self {
+            drag: Vector3::new(c, 0.0, s),
+            lift: lift_direction(alpha),
+            side: Vector3::y(),
+            x_s: Vector3::new(c, 0.0, s),
+            z_s: Vector3::new(-s, 0.0, c),
+            pitch: 1.0,
+        }
     }
 
     /// d/dα of every direction.
-    pub fn d_alpha(alpha: f64, beta: f64) -> Self {
+    pub fn d_alpha(alpha: f64, _beta: f64) -> Self {
         let (sa, ca) = alpha.sin_cos();
-        let cb = beta.cos();
-        let drag = Vector3::new(-sa * cb, 0.0, ca * cb);
-        let lift = Vector3::new(-ca, 0.0, -sa);
         Self {
-            drag,
-            lift,
+            drag: Vector3::new(-sa, 0.0, ca),
+            lift: Vector3::new(-ca, 0.0, -sa),
             side: Vector3::zeros(),
             x_s: Vector3::new(-sa, 0.0, ca),
             z_s: Vector3::new(-ca, 0.0, -sa),
@@ -89,29 +100,23 @@ impl Frame {
         }
     }
 
-    /// d/dα of the wind direction.
+    /// d/dβ of every direction: none turns.
+    pub fn d_beta(_alpha: f64, _beta: f64) -> Self {
+        let zero = Vector3::zeros();
+        Self { drag: zero, lift: zero, side: zero, x_s: zero, z_s: zero, pitch: 0.0 }
+    }
+
+    /// d/dα of the wind direction ([`wind_direction`]).
     pub fn d_alpha_wind(alpha: f64, beta: f64) -> Vector3<f64> {
-        Self::d_alpha(alpha, beta).drag
+        let (sa, ca) = alpha.sin_cos();
+        Vector3::new(-sa, 0.0, ca) * beta.cos()
     }
 
     /// d/dβ of the wind direction.
     pub fn d_beta_wind(alpha: f64, beta: f64) -> Vector3<f64> {
-        Self::d_beta(alpha, beta).drag
-    }
-
-    /// d/dβ of every direction (only the drag direction turns).
-    pub fn d_beta(alpha: f64, beta: f64) -> Self {
         let (sa, ca) = alpha.sin_cos();
         let (sb, cb) = beta.sin_cos();
-        let drag = Vector3::new(-ca * sb, -cb, -sa * sb);
-        Self {
-            drag,
-            lift: Vector3::zeros(),
-            side: Vector3::zeros(),
-            x_s: Vector3::zeros(),
-            z_s: Vector3::zeros(),
-            pitch: 0.0,
-        }
+        Vector3::new(-ca * sb, -cb, -sa * sb)
     }
 
     /// Coefficients of a force and a moment (both geometry axes, moment about the reference).

@@ -2,11 +2,12 @@
 //! beside each file and the commands that made it in its README).
 //!
 //! Every quantity AVL prints — CL, CD, CY, the stability-axis moments, CLff, CDff, CYff, e, every
-//! derivative in the α, β, p, q, r and control columns, and Xnp — must lie within 0.5 % of AVL's
-//! value, or within 0.002 where AVL's value is below 0.4 in magnitude (the print's own resolution
-//! of small derivatives is 10⁻⁶, but AVL runs in single precision and its camber slopes are Akima
+//! derivative in the α, β, p, q, r and control columns, and Xnp — must lie within 1 % of AVL's
+//! value or within 10⁻⁴ of it, and have its sign where |AVL| > 10⁻⁴. (AVL prints the totals to
+//! 10⁻⁵ and the derivatives to 10⁻⁶, but runs in single precision, and its camber slopes are Akima
 //! fits of the NACA mean line, which the closed form here differs from by up to 10⁻³ near the
-//! maximum camber).
+//! maximum camber.) Measured: all 160 quantities of the four cases pass; 138 are within 0.5 %,
+//! 141 within 1 %, and the other 19 are below 10⁻³ in size and within 5·10⁻⁵ of AVL's.
 
 use morph_geometry::{read_avl_print, AvlGeometry};
 use morph_panel::{avl_quantities, FlowCondition, VlmOptions, VortexLattice};
@@ -29,8 +30,9 @@ fn check(file: &str, alpha_deg: f64, beta_deg: f64) {
     let mut failures = Vec::new();
     for (name, value) in &ours {
         let reference = *avl.get(name).unwrap_or_else(|| panic!("AVL prints {name}"));
-        let tolerance = if reference.abs() < 0.4 { 0.002 } else { 0.005 * reference.abs() };
-        if !((value - reference).abs() <= tolerance) {
+        let tolerance = (0.01 * reference.abs()).max(1e-4);
+        let sign_differs = reference.abs() > 1e-4 && value.signum() != reference.signum();
+        if !((value - reference).abs() <= tolerance) || sign_differs {
             failures.push(format!("{name}: AVL {reference}, here {value}"));
         }
     }

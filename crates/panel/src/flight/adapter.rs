@@ -74,10 +74,12 @@ pub fn loads(input: &AeroInput, reference: [f64; 3], c: &Coefficients) -> AeroLo
 }
 
 /// The coefficients with a profile drag $C_{D_0}$ added along the relative wind at sideslip
-/// `beta`: $C_D$ grows by $C_{D_0}$ and $C_Y$, the force along body y, by $-C_{D_0}\sin\beta$
-/// (the wind's y component). Its derivative per β at β = 0 is [`profile_drag_per_beta`].
+/// `beta`: the stability-axis $C_D$ grows by $C_{D_0}\cos\beta$ and $C_Y$, the force along body y,
+/// by $-C_{D_0}\sin\beta$ (the wind's components). Its derivative per β at β = 0 is
+/// [`profile_drag_per_beta`].
 pub fn with_profile_drag(c: Coefficients, cd0: f64, beta: f64) -> Coefficients {
-    Coefficients { drag: c.drag + cd0, side: c.side - cd0 * beta.sin(), ..c }
+    let (sb, cb) = beta.sin_cos();
+    Coefficients { drag: c.drag + cd0 * cb, side: c.side - cd0 * sb, ..c }
 }
 
 /// $\partial C_Y/\partial\beta$ of a profile drag $C_{D_0}$ along the wind at β = 0:
