@@ -1,5 +1,7 @@
 //! Recomputes the workspace's quantitative validations and prints them as the Markdown rows of
-//! `docs/validation.md` (quantity, reference, ours, error). The tests assert the same cases.
+//! `docs/validation.md` (quantity, reference, ours, error), on the tests' own cases (the same
+//! lattices, placements and options). CI compares every row with the docs (`.ci/check_rows.py`):
+//! a number that moves fails it until the docs say the new one.
 //!
 //! ```text
 //! cargo run --release --example validation_report
@@ -46,8 +48,8 @@ fn flat_wing(
     let mut s = LiftingSurface::new(p.wing("wing")?, nc, ns, spacing);
     s.chord_spacing = if nc == 1 { Spacing::Uniform } else { Spacing::Cosine };
     let reference = Reference { area: aspect, chord: 1.0, span: aspect, point: Vector3::zeros() };
-    let options = if placement == VortexPlacement::Avl { VlmOptions::avl() } else { VlmOptions::default() };
-    Ok(VortexLattice::new(Lattice::with_placement(&[s], placement)?, reference, options)?)
+    // The tests' lattice: the default options in either placement.
+    Ok(VortexLattice::new(Lattice::with_placement(&[s], placement)?, reference, VlmOptions::default())?)
 }
 
 fn main() -> Result<()> {
@@ -85,7 +87,7 @@ fn main() -> Result<()> {
         ),
     );
     // Bertin & Smith Example 7.2.
-    let m = flat_wing(5.0, 45f64.to_radians(), 1, 4, Spacing::Uniform, VortexPlacement::MeanSurface)?;
+    let m = flat_wing(5.0, 45f64.to_radians(), 1, 4, Spacing::Uniform, VortexPlacement::Avl)?;
     let (speed, alpha) = (10.0, 1f64.to_radians());
     let s = m.solve(&FlowCondition::new(speed, alpha))?;
     row(
@@ -94,12 +96,14 @@ fn main() -> Result<()> {
         format!("{:.4}", s.trefftz.lift / alpha),
         format!("{:.2} %", 100.0 * (s.trefftz.lift / alpha / 3.443 - 1.0)),
     );
-    let g: Vec<String> = s.gamma[..4].iter().map(|g| format!("{:.5}", g / (4.0 * PI * 5.0 * speed * alpha))).collect();
+    let g: Vec<f64> = s.gamma[..4].iter().map(|g| g / (4.0 * PI * 5.0 * speed * alpha)).collect();
+    let published = [0.0273, 0.0287, 0.0286, 0.0250];
+    let worst = g.iter().zip(published).map(|(g, p)| (g - p).abs()).fold(0.0, f64::max);
     row(
         "Bertin & Smith Ex. 7.2: Γ/(4πbU∞α), root to tip",
         "0.0273, 0.0287, 0.0286, 0.0250",
-        g.join(", "),
-        "< 6e-5".into(),
+        g.iter().map(|g| format!("{g:.5}")).collect::<Vec<_>>().join(", "),
+        format!("{worst:.1e} at most"),
     );
     // Rectangular wings, in both placements.
     for (placement, label) in [(VortexPlacement::MeanSurface, "mean surface"), (VortexPlacement::Avl, "AVL placement")]
@@ -145,9 +149,9 @@ fn main() -> Result<()> {
         for (placement, label) in
             [(VortexPlacement::MeanSurface, "mean surface"), (VortexPlacement::Avl, "AVL placement")]
         {
-            let options = if placement == VortexPlacement::Avl { VlmOptions::avl() } else { VlmOptions::default() };
             let lattice = Lattice::with_placement(std::slice::from_ref(&surface), placement)?;
-            let s = VortexLattice::new(lattice, reference, options)?.solve(&FlowCondition::new(10.0, 0.08))?;
+            let s = VortexLattice::new(lattice, reference, VlmOptions::default())?
+                .solve(&FlowCondition::new(10.0, 0.08))?;
             row(
                 &format!("elliptic wing, {n} strips per half, {label}: span efficiency"),
                 "1 (elliptic loading)",
@@ -263,7 +267,8 @@ fn main() -> Result<()> {
     row(
         "thesis MAV trims, four end configurations: largest residual",
         "< 1e-10 required",
-        format!("{worst:.1e}"),
+        // The residual itself is rounding (a few 1e-15, machine-dependent): its bound is the result.
+        if worst < 1e-12 { "< 1e-12".into() } else { format!("{worst:.1e}") },
         "—".into(),
     );
     avl_tables()

@@ -221,8 +221,7 @@ fn asymmetric_morphs_are_the_lattice_of_the_asymmetric_shape() {
     let row = |def: &AircraftDefinition, p: &[f64]| database::coefficients(def, p, &options).unwrap();
     let (a, b) = (row(&sym, &[0.6, 0.2, 0.1]), row(&asym, &[0.6, 0.2, 0.1, 0.6]));
     for ((x, y), name) in a.iter().zip(&b).zip(&keys) {
-        assert_relative_eq!(x, y, epsilon = 1e-9, max_relative = 1e-9);
-        let _ = name;
+        assert!(approx::relative_eq!(x, y, epsilon = 1e-9, max_relative = 1e-9), "{name}: {x} against {y}");
     }
     let value = |row: &[f64], name: &str| row[keys.iter().position(|k| k == name).unwrap()];
     let (right, left) = (row(&asym, &[1.0, 0.2, 0.1, 0.0]), row(&asym, &[0.0, 0.2, 0.1, 1.0]));

@@ -27,9 +27,9 @@ fn cruise(a: &Aircraft<TableAero>) -> Trim {
     trim(a, &target, &TrimBounds::default()).unwrap()
 }
 
-/// The largest bank and sideslip, rad, over the last `window` seconds of a 30 s flight that starts
-/// banked 10° with 3 m/s of side velocity, with or without the lateral hold.
-fn recovery(a: &Aircraft<TableAero>, t: &Trim, hold: Option<&LateralHold>, window: f64) -> (f64, f64) {
+/// The largest bank, rad, and side velocity, m/s, from `from` seconds to the end of a 30 s flight
+/// that starts banked 10° with 3 m/s of side velocity, with or without the lateral hold.
+fn recovery(a: &Aircraft<TableAero>, t: &Trim, hold: Option<&LateralHold>, from: f64) -> (f64, f64) {
     let mut x = t.state;
     x[6] = 10f64.to_radians();
     x[1] = 3.0;
@@ -44,7 +44,7 @@ fn recovery(a: &Aircraft<TableAero>, t: &Trim, hold: Option<&LateralHold>, windo
     .unwrap();
     let (mut bank, mut side) = (0.0f64, 0.0f64);
     for (time, s) in run.times.iter().zip(&run.states) {
-        if *time >= 30.0 - window {
+        if *time >= from {
             bank = bank.max(s[6].abs());
             side = side.max(s[1].abs());
         }
@@ -65,11 +65,14 @@ fn the_hold_damps_the_dutch_roll_and_levels_the_wings_at_every_corner() {
         let damping = |l: &nalgebra::Complex<f64>| -l.re / l.norm();
         let closed_dutch = hold.closed_loop.iter().filter(|l| l.im > 0.0).map(damping).fold(1.0, f64::min);
         assert!(closed_dutch > dutch.damping_ratio, "{sweep} {span}: {closed_dutch} vs {}", dutch.damping_ratio);
-        // From 10° of bank and 3 m/s of sideslip, the held aircraft is level within 0.5° and
-        // 0.1 m/s over the last 10 s of 30; the free one is not.
-        let (bank, side) = recovery(&a, &t, Some(&hold), 10.0);
+        // From 10° of bank and 3 m/s of sideslip, the held aircraft stays within 1° of level from
+        // 0.5 s on (docs/validation.md: 0.3–0.4 s), and within 0.5° and 0.1 m/s over the last
+        // 10 s of 30; the free one is not.
+        let (early, _) = recovery(&a, &t, Some(&hold), 0.5);
+        assert!(early < 1f64.to_radians(), "{sweep} {span}: {early} after 0.5 s");
+        let (bank, side) = recovery(&a, &t, Some(&hold), 20.0);
         assert!(bank < 0.5f64.to_radians() && side < 0.1, "{sweep} {span}: {bank} {side}");
-        let (free_bank, _) = recovery(&a, &t, None, 10.0);
+        let (free_bank, _) = recovery(&a, &t, None, 20.0);
         assert!(free_bank > 2.0 * bank.max(0.5f64.to_radians()), "{sweep} {span}: {free_bank}");
     }
 }

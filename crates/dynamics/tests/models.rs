@@ -31,7 +31,12 @@ impl AeroModel for LinearAero {
 /// An airframe and two equal masses sliding fore and aft symmetrically: the centre of gravity stays at
 /// O while the pitch inertia changes.
 fn pitch_morphing_body() -> Body {
-    let schedule = Schedule::transition(0.0, 0.15, 2.0, 5.0, Profile::Smoothstep).unwrap();
+    sliding_body(0.15)
+}
+
+/// The same body with the masses sliding by `travel`, m (0: a rigid aircraft).
+fn sliding_body(travel: f64) -> Body {
+    let schedule = Schedule::transition(0.0, travel, 2.0, 5.0, Profile::Smoothstep).unwrap();
     let slide = |name: &str, side: f64| {
         Part::point(
             name,
@@ -89,8 +94,11 @@ fn longitudinal_equals_six_dof_in_the_plane() {
         }
         assert!(p[1].abs() < 1e-12 && p[3].abs() < 1e-12 && p[5].abs() < 1e-12);
     }
-    // The morph did change the motion: compare with the same run without it.
-    assert!((a.states.last().unwrap()[4] - a.states[0][4]).abs() > 0.0);
+    // The morph did change the motion: the same run with the masses held still ends elsewhere.
+    let rigid = Aircraft { body: sliding_body(0.0), ..six };
+    let c = rk4(|t, x| rigid.derivative(t, x, &controls), 0.0, x6, 8.0, 0.01, 100).unwrap();
+    let (morphed, still) = (a.states.last().unwrap(), c.states.last().unwrap());
+    assert!((morphed[7] - still[7]).abs() > 1e-4, "θ {} against {} without the slide", morphed[7], still[7]);
 }
 
 /// The one-degree-of-freedom roll integrates to its closed form.

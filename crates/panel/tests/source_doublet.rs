@@ -68,8 +68,9 @@ fn symmetric_and_cambered_sections() {
     assert!((zero_lift.to_degrees() + 2.1).abs() < 0.5, "zero-lift angle {}°", zero_lift.to_degrees());
 }
 
-/// For a thin section the far-field lift slope equals the vortex lattice's on the same planform
-/// (within 5 %), and it rises with thickness.
+/// For a thin section the far-field lift slope is the vortex lattice's on the same planform raised
+/// by the section's thickness as potential flow raises a 2-D section's (within 1 %), and it rises
+/// further with thickness.
 #[test]
 fn lift_slope_near_the_vortex_lattice_and_rising_with_thickness() {
     let alpha = 0.05;
@@ -87,7 +88,9 @@ fn lift_slope_near_the_vortex_lattice_and_rising_with_thickness() {
         .1
         .alpha
         .lift;
-    assert_relative_eq!(thin, vlm, max_relative = 0.05);
+    // Potential flow about a section of thickness t lifts 2π(1 + 0.77 t) per radian (Joukowski
+    // sections); 4 % puts the thin wing 3.1 % above the lattice, measured 3.6 %.
+    assert_relative_eq!(thin / vlm, 1.0 + 0.77 * 0.04, max_relative = 0.01);
     assert!(thick > thin, "{thick} vs {thin}");
 }
 
@@ -194,7 +197,7 @@ fn flapped(thickness: f64, nc: usize, hinge: f64) -> (PanelMethod, morph_panel::
 /// aft of the hinge; reference: the lattice, itself checked against AVL, whose flap effectiveness
 /// here, 0.609, is thin-airfoil theory's 2-D value for a 25 % flap, 0.609). On a 12 % section the
 /// panel method lifts about 10 % more per radian of α (thickness), and as much more per radian of
-/// flap: the effectiveness CL_δ/CL_α agrees within 3 %, the flap's centre of pressure −Cm_δ/CL_δ
+/// flap: the effectiveness CL_δ/CL_α agrees within 2 % (0.621 and 0.609), the flap's centre of pressure −Cm_δ/CL_δ
 /// within 2 % of the chord (0.226 c against 0.242 c behind the quarter chord; the panels near the
 /// hinge are 5 % of the chord), the aileron's Cl_δ/CL_α within 5 % with no lift (an antisymmetric deflection); the
 /// lift is linear in the deflection.
@@ -206,7 +209,7 @@ fn control_derivatives_near_the_vortex_lattice() {
     let (_, v) = lattice.derivatives(&flow).unwrap();
     let of = |d: &morph_panel::StabilityDerivatives, name: &str| d.controls.iter().find(|(n, _)| n == name).unwrap().1;
     let (pf, vf, pa, va) = (of(&p, "flap"), of(&v, "flap"), of(&p, "aileron"), of(&v, "aileron"));
-    assert_relative_eq!(pf.lift / p.alpha.lift, vf.lift / v.alpha.lift, max_relative = 0.03);
+    assert_relative_eq!(pf.lift / p.alpha.lift, vf.lift / v.alpha.lift, max_relative = 0.02);
     assert_relative_eq!(pf.pitch / pf.lift, vf.pitch / vf.lift, epsilon = 0.02);
     assert_relative_eq!(pa.roll / p.alpha.lift, va.roll / v.alpha.lift, max_relative = 0.05);
     assert!(pa.lift.abs() < 1e-6 * pf.lift.abs(), "{}", pa.lift);

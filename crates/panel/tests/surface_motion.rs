@@ -112,8 +112,10 @@ fn stored_force_influence_equals_the_kernel() {
     }
 }
 
+/// A motion is the velocities of a panel layout: one of another layout (fewer panels) is refused;
+/// one of another lattice with the same layout is taken, its velocities being all it carries.
 #[test]
-fn a_motion_of_another_lattice_is_refused() {
+fn a_motion_of_another_panel_layout_is_refused() {
     let (lattice, reference) = wing(5.0, 0.0);
     let (other, _) = wing(4.0, 0.0);
     let mut small = other.clone();

@@ -189,6 +189,9 @@ fn harmonic_lift_phase_approaches_theodorsen_as_the_aspect_ratio_grows() {
             let theory = if plunge { theodorsen_lift(k, 0.0, 1.0, 0.25) } else { theodorsen_lift(k, 1.0, 0.0, 0.25) };
             let phase_error = |ar| (harmonic_lift(ar, k, plunge, 4, 32) / theory).arg().abs();
             let (e5, e20, e50) = (phase_error(5.0), phase_error(20.0), phase_error(50.0));
+            // Regression bound on AR 50's phase error (recorded: 10.7°, 12.6° for pitch, 10.7°,
+            // 12.5° for plunge at k = 0.1, 0.5).
+            assert!(e50 < if k < 0.3 { 0.19 } else { 0.225 }, "plunge {plunge} k {k}: {e50}");
             assert!(e20 < e5 && e50 < e20, "plunge {plunge} k {k}: {e5} {e20} {e50}");
         }
     }
@@ -208,6 +211,12 @@ fn harmonic_lift_converges_towards_theodorsen_with_the_chordwise_panels() {
         })
         .collect();
     assert!(errors.windows(2).all(|p| p[1].0 < p[0].0 && p[1].1 < p[0].1), "{errors:?}");
+    // Regression bounds at each resolution (recorded from this code: 36 %, 32 %, 30 % in amplitude
+    // and 12.6°, 10.5°, 9.5° in phase; docs/validation.md states the excess).
+    let bounds = [(0.37, 0.23), (0.33, 0.19), (0.31, 0.17)];
+    for ((amplitude, phase), (a, p)) in errors.iter().zip(bounds) {
+        assert!(*amplitude < a && *phase < p, "{errors:?} against the bounds {bounds:?}");
+    }
 }
 
 proptest::proptest! {

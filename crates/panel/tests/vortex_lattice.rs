@@ -93,18 +93,14 @@ fn elliptic(n: u32, nc: usize) -> (morph_panel::VlmSolution, f64) {
 }
 
 /// An elliptic planform: e within 1 % of 1 (it converges to 1 at first order in the strip count,
-/// from 1.03 at 20 strips per half), the Trefftz-plane drag equal to C_L²/(πA e), and the
-/// near-field drag within 3 % of it (two chordwise panels).
+/// from 1.03 at 20 strips per half), the Trefftz-plane drag within 1 % of the elliptic load's
+/// closed form C_L²/(πA), and the near-field drag within 3 % of it (two chordwise panels).
 #[test]
 fn elliptic_wing_has_unit_span_efficiency() {
     let (s, aspect) = elliptic(100, 2);
     assert_relative_eq!(s.span_efficiency, 1.0, epsilon = 0.01);
     let cl = s.trefftz.lift;
-    assert_relative_eq!(
-        s.trefftz.drag,
-        cl * cl / (std::f64::consts::PI * aspect * s.span_efficiency),
-        max_relative = 1e-12
-    );
+    assert_relative_eq!(s.trefftz.drag, cl * cl / (std::f64::consts::PI * aspect), max_relative = 0.01);
     assert_relative_eq!(s.total.coefficients.drag, s.trefftz.drag, max_relative = 0.03);
     let errors: Vec<f64> = [25, 50, 100].iter().map(|&n| (elliptic(n, 1).0.span_efficiency - 1.0).abs()).collect();
     assert!(errors[1] < 0.7 * errors[0] && errors[2] < 0.7 * errors[1], "{errors:?}");
@@ -234,9 +230,11 @@ fn derivatives_equal_finite_differences() {
             (analytic.pitch, numeric.pitch),
             (analytic.yaw, numeric.yaw),
         ];
-        for (a, n) in pairs {
-            assert_relative_eq!(a, n, epsilon = 1e-7, max_relative = 1e-6);
-            let _ = name;
+        for (k, (a, n)) in pairs.into_iter().enumerate() {
+            assert!(
+                approx::relative_eq!(a, n, epsilon = 1e-7, max_relative = 1e-6),
+                "{name}, load {k}: {a} against {n}"
+            );
         }
     }
 }
