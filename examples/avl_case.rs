@@ -228,6 +228,13 @@ fn derivative_fields(d: &StabilityDerivatives) -> Vec<(String, f64)> {
             fields.push((format!("{name}{variable}"), value));
         }
     }
+    if !d.neutral_point.is_finite() {
+        eprintln!(
+            "avl_case: warning: Xnp is undefined (|CLa| = {:.3e} /rad is below {:.3} /rad): printed as null",
+            d.alpha.lift.abs(),
+            morph_dynamics::panel::loads::MIN_LIFT_SLOPE
+        );
+    }
     fields.push(("Xnp".into(), d.neutral_point));
     for (k, (name, control)) in d.controls.iter().enumerate() {
         for (coefficient, value) in five(control) {

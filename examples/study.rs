@@ -78,6 +78,9 @@ fn run() -> Result<()> {
     let args = arguments()?;
     let text = std::fs::read_to_string(&args.aircraft).map_err(|e| format!("{}: {e}", args.aircraft))?;
     let def = AircraftDefinition::from_json(&text).map_err(|e| format!("{}: {e}", args.aircraft))?;
+    for warning in def.warnings().map_err(|e| format!("{}: {e}", args.aircraft))? {
+        eprintln!("study: warning: {}: {warning}", args.aircraft);
+    }
     let out = output_folder("study")?;
     let names = def.parameter_names();
     println!("{}: {} morph parameters ({}), controls {:?}", def.name, names.len(), names.join(", "), def.controls());

@@ -16,7 +16,10 @@
 //! period. The CSV has `t_s,s_chords,alpha_deg,CL,CDi,Cm`: s_chords = Vt/c, alpha_deg the wing's
 //! pitch attitude α + θ(t), the coefficients on the wing's area and chord, Cm about the quarter
 //! chord, positive nose up. The wall time and the numbers of rings and wake rings go to stderr.
-//! Bad arguments print the reason and exit with code 2.
+//! Bad arguments print the reason and exit with code 2: among them an attitude that reaches 90°
+//! (α plus the pitch amplitude, or plus the plunge's induced angle atan 2kH), a reduced frequency
+//! whose wake wavelength πc/k spans fewer than four chordwise panels (k > πN/4), and a run
+//! without a step.
 
 use morph_dynamics::geometry::Reference;
 use morph_dynamics::panel::unsteady::{RigidMotion, SurfaceGrid, UnsteadyLattice, UvlmOptions};
@@ -134,8 +137,31 @@ fn arguments() -> Result<Arguments, String> {
     if a.kind != Kind::Impulsive && !(a.reduced_frequency > 0.0 && a.cycles > 0.0) {
         return Err("--reduced-frequency and --cycles must be positive".into());
     }
-    if a.duration_chords < 0.0 {
-        return Err("--duration-chords must not be negative".into());
+    if a.kind == Kind::Impulsive && !(a.duration_chords > 0.0) {
+        return Err("--duration-chords must be positive (an impulsive run needs at least one step)".into());
+    }
+    // The attitude stays below the vertical: α plus the pitch, or plus the plunge's induced angle
+    // atan(ωh/V) = atan(2kH).
+    let swing = match a.kind {
+        Kind::Impulsive => 0.0,
+        Kind::Pitch => a.amplitude_deg.unwrap_or(1.0).abs(),
+        Kind::Plunge => (2.0 * a.reduced_frequency * a.amplitude_chords.unwrap_or(0.05)).abs().atan().to_degrees(),
+    };
+    if a.alpha.to_degrees().abs() + swing >= 90.0 {
+        let swing = if swing < 1e6 { format!("{swing:.3}") } else { format!("{swing:.3e}") };
+        return Err(format!(
+            "--alpha {} with a swing of {swing}° reaches 90°: the attitude must stay below the vertical",
+            a.alpha.to_degrees()
+        ));
+    }
+    // The shed wake's wavelength, πc/k, must span at least four chordwise panels' lengths.
+    let k_most = PI * a.chordwise as f64 / 4.0;
+    if a.kind != Kind::Impulsive && a.reduced_frequency > k_most {
+        return Err(format!(
+            "--reduced-frequency {} puts fewer than four panels in the wake's wavelength πc/k: use at most \
+             {k_most:.3} with {} chordwise panels, or more panels",
+            a.reduced_frequency, a.chordwise
+        ));
     }
     // One million steps or rings is far beyond what a run on one machine finishes.
     let rings = a.chordwise as f64 * 2.0 * a.spanwise as f64;

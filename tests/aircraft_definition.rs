@@ -53,6 +53,13 @@ fn bad_files_name_the_field_and_the_reason() {
     assert!(field(&range).starts_with("parameters[2].default"));
     let missing = GLIDER.replace("\"root_chord\": 0.22,", "");
     assert!(field(&missing).contains("missing field `root_chord`"), "{}", field(&missing));
+    // A misspelt key is refused with its path; a wrong-length array names its field.
+    let unknown = GLIDER.replacen("\"root_chord\": 0.22,", "\"root_chrod\": 0.22, \"root_chord\": 0.22,", 1);
+    let message = field(&unknown);
+    assert!(message.starts_with("surfaces[0].shape") && message.contains("unknown field `root_chrod`"), "{message}");
+    let long = GLIDER.replacen("\"inertia\": [", "\"inertia\": [0.0, ", 1);
+    let message = field(&long);
+    assert!(message.starts_with("mass[0].inertia") && message.contains("trailing"), "{message}");
     let folded = GLIDER.replace("\"sweep\": 0.35", "\"sweep\": 1.6");
     assert!(field(&folded).starts_with("surfaces[2]"), "{}", field(&folded));
     // A left half that does not share the right's root section.
@@ -66,6 +73,20 @@ fn bad_files_name_the_field_and_the_reason() {
         }
         other => panic!("{other:?}"),
     }
+}
+
+/// Legal but suspicious: a mass 10²⁰ m away and a chord of 4·10⁹ m are named by the warnings; the
+/// shipped file has none.
+#[test]
+fn far_off_dimensions_are_warned_of() {
+    assert!(glider().warnings().unwrap().is_empty());
+    let mut def = glider();
+    def.mass[0].position[0] = Value::Fixed(1e20);
+    def.surfaces[1].shape.root_chord = Value::Fixed(4e9);
+    def.surfaces[1].shape.tip_chord = Value::Fixed(4e9);
+    let warnings = def.warnings().unwrap();
+    assert_eq!(warnings.len(), 2, "{warnings:?}");
+    assert!(warnings[0].starts_with("mass[0]") && warnings[1].starts_with("surfaces[1]"), "{warnings:?}");
 }
 
 /// At a node the table holds what the lattice of that shape, solved about that shape's centre of
@@ -182,7 +203,58 @@ fn any_set_of_controls_panels_and_flies() {
     assert!(trim(&aircraft, &target, &TrimBounds::default()).is_ok());
 }
 
+/// The numbers of the shipped file, replaceable one at a time.
+fn numbers_of(text: &str) -> Vec<std::ops::Range<usize>> {
+    let bytes = text.as_bytes();
+    let mut out = Vec::new();
+    let mut k = 0;
+    while k < bytes.len() {
+        if bytes[k].is_ascii_digit() || (bytes[k] == b'-' && bytes.get(k + 1).is_some_and(u8::is_ascii_digit)) {
+            let start = k;
+            k += 1;
+            while k < bytes.len() && (bytes[k].is_ascii_digit() || b".eE-+".contains(&bytes[k])) {
+                k += 1;
+            }
+            out.push(start..k);
+        } else {
+            k += 1;
+        }
+    }
+    out
+}
+
 proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// A mutated aircraft file (a number replaced by any other, or a cut with junk inserted) reads
+    /// as a definition or an error, never a panic; one that reads builds its default shape's
+    /// lattice and warnings or says why not.
+    #[test]
+    fn mutated_aircraft_files_never_panic(
+        which in 0usize..1000,
+        value in prop_oneof![Just(0.0), Just(-1.0), Just(1e300), Just(-1e-300), -1e3f64..1e3],
+        cut in 0usize..4000,
+        junk in "[a-z0-9{}\\[\\],:\" .-]{0,12}",
+        numeric in any::<bool>(),
+    ) {
+        let text = if numeric {
+            let numbers = numbers_of(GLIDER);
+            let r = numbers[which % numbers.len()].clone();
+            format!("{}{value:e}{}", &GLIDER[..r.start], &GLIDER[r.end..])
+        } else {
+            let cut = (0..=cut.min(GLIDER.len())).rev().find(|&i| GLIDER.is_char_boundary(i)).unwrap_or(0);
+            format!("{}{junk}{}", &GLIDER[..cut], &GLIDER[cut..])
+        };
+        if let Ok(def) = AircraftDefinition::from_json(&text) {
+            let _ = def.warnings();
+            if let Ok(cg) = def.centre_of_gravity(&def.defaults()) {
+                if let Ok(g) = def.geometry(&def.defaults(), cg) {
+                    let _ = Lattice::new(&g.surfaces);
+                }
+            }
+        }
+    }
+
     /// Shards of any count cover the nodes once each, in order.
     #[test]
     fn shards_cover_every_node_once(total in 0usize..500, count in 1usize..40) {

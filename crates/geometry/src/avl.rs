@@ -119,6 +119,8 @@ struct SurfaceBlock {
     angle: f64,
     wake: bool,
     sections: Vec<(Section, Option<(usize, Spacing)>)>,
+    /// The line of each section.
+    section_lines: Vec<usize>,
 }
 
 impl Parser<'_> {
@@ -212,6 +214,7 @@ impl Parser<'_> {
             angle: 0.0,
             wake: true,
             sections: Vec::new(),
+            section_lines: Vec::new(),
         };
         while let Some((line, text)) = self.lines.get(self.at).cloned() {
             let Some(word) = keyword(&text) else {
@@ -311,6 +314,7 @@ impl Parser<'_> {
         let section = Section::new(le, chord, twist, Airfoil::default()).map_err(|e| error(line, e.to_string()))?;
         let spanwise = if v.len() >= 7 { Some((v[5].max(1.0) as usize, spacing(line, v[6])?)) } else { None };
         block.sections.push((section, spanwise));
+        block.section_lines.push(line);
         Ok(())
     }
 }
@@ -340,7 +344,17 @@ impl SurfaceBlock {
         if self.duplicate && sections.iter().any(|s| s.leading_edge.y < -1e-12) {
             return Err(error(line, format!("duplicated surface {:?} has sections at y < 0", self.name)));
         }
-        let wing = Wing::new(&self.name, sections, layout).map_err(|e| error(line, e.to_string()))?;
+        let wing = Wing::new(&self.name, sections, layout).map_err(|e| {
+            // A fault at a section is reported on its own line.
+            let at = match &e {
+                GeometryError::SectionsOutOfOrder { section, .. }
+                | GeometryError::CoincidentSections { second: section, .. } => {
+                    self.section_lines.get(*section).copied()
+                }
+                _ => None,
+            };
+            error(at.unwrap_or(line), e.to_string())
+        })?;
         Ok(LiftingSurface {
             wing,
             chordwise: self.chordwise,
@@ -423,5 +437,24 @@ SURFACE\nFin\n4 1.0\nSECTION\n3 0 0 0.5 0 3 1.0\nSECTION\n3.2 0 0.8 0.4 0 \n";
             Err(GeometryError::Avl { line: 11, message }) => assert!(message.contains("\"Wing\""), "{message}"),
             other => panic!("{other:?}"),
         }
+    }
+
+    /// Sections out of spanwise order (a third section back between the first two) are refused on
+    /// the line of the section where the surface turns back, naming the surface; AVL gives NaN.
+    #[test]
+    fn sections_out_of_spanwise_order_are_refused() {
+        let text = PLANE.replace(
+            "CONTROL\naileron 1.0 0.75 0 0 0 -1\nBODY",
+            "CONTROL\naileron 1.0 0.75 0 0 0 -1\nSECTION\n0 1 0 1 0\nBODY",
+        );
+        match AvlGeometry::parse(&text, None) {
+            Err(GeometryError::Avl { line: 22, message }) => {
+                assert!(message.contains("\"Wing\"") && message.contains("out of spanwise order"), "{message}")
+            }
+            other => panic!("{other:?}"),
+        }
+        // The same sections in order are a wing.
+        let ordered = text.replace("SECTION\n0 2 0 1 0", "SECTION\n0 0.5 0 1 0");
+        assert!(AvlGeometry::parse(&ordered, None).is_ok());
     }
 }

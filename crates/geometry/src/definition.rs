@@ -33,6 +33,10 @@ use crate::wing::{Layout, Section, SectionControl, Wing};
 use nalgebra::Vector3;
 use std::collections::BTreeMap;
 
+/// How many times off the reference dimensions a length may be before
+/// [`AircraftDefinition::warnings`] names it.
+pub const SUSPICIOUS_RATIO: f64 = 1e3;
+
 /// A quantity that is constant or linear in the morph parameters:
 /// $v = v_0 + \sum_k s_k p_k$. In a file, a number or `{"base": v0, "per": {"name": s}}`.
 #[derive(Debug, Clone, PartialEq)]
@@ -114,6 +118,7 @@ impl Value {
 /// A named morph parameter: its range and its value when nothing moves it.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct MorphParameter {
     /// Its name, by which values and schedules refer to it.
     pub name: String,
@@ -149,6 +154,7 @@ impl MorphParameter {
 /// aft of a hinge line.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct ControlDefinition {
     /// The control's name (its channel: `elevator`, `aileron`, `rudder` fly today).
     pub name: String,
@@ -174,6 +180,7 @@ fn one() -> f64 {
 /// Lattice density of a surface.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct LatticeDensity {
     /// Chordwise panels (cosine spaced).
     pub chordwise: usize,
@@ -190,6 +197,7 @@ impl Default for LatticeDensity {
 /// One lifting surface: a straight-tapered panel whose every shape freedom is a [`Value`].
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct SurfaceDefinition {
     /// Its name.
     pub name: String,
@@ -222,6 +230,7 @@ pub struct SurfaceDefinition {
 /// The shape freedoms of a surface, each a [`Value`] (the fields of [`MorphParameters`]).
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct ShapeDefinition {
     /// Maximum thickness, fraction of the chord.
     pub thickness: Value,
@@ -423,6 +432,7 @@ impl SurfaceDefinition {
 /// parameter.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct MassDefinition {
     /// Its name.
     pub name: String,
@@ -444,6 +454,7 @@ pub struct MassDefinition {
 /// A pivot a mass turns about.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct PivotDefinition {
     /// The pivot point, geometry axes, m.
     pub point: [f64; 3],
@@ -491,6 +502,7 @@ impl MassDefinition {
 /// Thrust along the body x axis through the centre of gravity, $T = \delta_T\max(T_0 + T_V V, 0)$.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct PropulsionDefinition {
     /// Full-throttle static thrust, N.
     pub static_thrust: f64,
@@ -529,6 +541,7 @@ impl Default for ReferenceDefinition {
 /// The flight condition a study trims at.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct CruiseDefinition {
     /// True airspeed, m/s.
     pub speed: f64,
@@ -545,6 +558,7 @@ impl Default for CruiseDefinition {
 /// An aircraft: its morph parameters and everything that depends on them.
 #[derive(Debug, Clone, PartialEq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct AircraftDefinition {
     /// A name for reports.
     pub name: String,
@@ -597,6 +611,14 @@ impl AircraftDefinition {
     /// Checks every field, naming the first that is wrong and why.
     pub fn validate(&self) -> Result<()> {
         let names = self.parameter_names();
+        self.validate_parameters(&names)?;
+        self.validate_surfaces(&names)?;
+        self.validate_reference()?;
+        self.validate_masses(&names)?;
+        self.validate_flight()
+    }
+
+    fn validate_parameters(&self, names: &[String]) -> Result<()> {
         for (i, p) in self.parameters.iter().enumerate() {
             let field = format!("parameters[{i}]");
             if p.name.is_empty() || names.iter().filter(|n| **n == p.name).count() > 1 {
@@ -615,23 +637,27 @@ impl AircraftDefinition {
         if names.len() > 8 {
             return Err(invalid("parameters", "holds more than 8 morph parameters"));
         }
+        Ok(())
+    }
+
+    fn validate_surfaces(&self, names: &[String]) -> Result<()> {
         if self.surfaces.is_empty() {
             return Err(invalid("surfaces", "needs at least one surface"));
         }
         for (i, s) in self.surfaces.iter().enumerate() {
             let field = format!("surfaces[{i}]");
             for (k, v) in s.origin.iter().enumerate() {
-                v.check(&format!("{field}.origin[{k}]"), &names)?;
+                v.check(&format!("{field}.origin[{k}]"), names)?;
             }
             for (name, v) in s.shape.values() {
-                v.check(&format!("{field}.shape.{name}"), &names)?;
+                v.check(&format!("{field}.shape.{name}"), names)?;
             }
             if let Some(left) = &s.left {
                 if s.vertical {
                     return Err(invalid(&format!("{field}.left"), "a fin has one half"));
                 }
                 for (name, v) in left.values() {
-                    v.check(&format!("{field}.left.{name}"), &names)?;
+                    v.check(&format!("{field}.left.{name}"), names)?;
                 }
             }
             for (k, c) in s.controls.iter().enumerate() {
@@ -658,9 +684,13 @@ impl AircraftDefinition {
                     .enumerate()
                     .map(|(k, q)| if corner >> k & 1 == 1 { q.max } else { q.min })
                     .collect();
-                s.build(&names, &p).map_err(|e| invalid(&field, &format!("at the parameters {p:?}: {e}")))?;
+                s.build(names, &p).map_err(|e| invalid(&field, &format!("at the parameters {p:?}: {e}")))?;
             }
         }
+        Ok(())
+    }
+
+    fn validate_reference(&self) -> Result<()> {
         match &self.reference {
             ReferenceDefinition::Surface { surface } => {
                 if !self.surfaces.iter().any(|s| s.name == *surface) {
@@ -673,13 +703,17 @@ impl AircraftDefinition {
                 }
             }
         }
+        Ok(())
+    }
+
+    fn validate_masses(&self, names: &[String]) -> Result<()> {
         for (i, m) in self.mass.iter().enumerate() {
             let field = format!("mass[{i}]");
             if !(m.mass.is_finite() && m.mass > 0.0) {
                 return Err(invalid(&format!("{field}.mass"), "must be positive"));
             }
             for (k, v) in m.position.iter().enumerate() {
-                v.check(&format!("{field}.position[{k}]"), &names)?;
+                v.check(&format!("{field}.position[{k}]"), names)?;
             }
             let moving: std::collections::BTreeSet<&str> =
                 m.position.iter().flat_map(|v| v.slopes().map(|(n, _)| n)).collect();
@@ -687,7 +721,7 @@ impl AircraftDefinition {
                 return Err(invalid(&format!("{field}.position"), "moves with more than one parameter"));
             }
             if let Some(pivot) = &m.pivot {
-                pivot.angle.check(&format!("{field}.pivot.angle"), &names)?;
+                pivot.angle.check(&format!("{field}.pivot.angle"), names)?;
                 if pivot.angle.slopes().count() > 1 {
                     return Err(invalid(&format!("{field}.pivot.angle"), "depends on more than one parameter"));
                 }
@@ -713,6 +747,11 @@ impl AircraftDefinition {
         if self.mass.is_empty() {
             return Err(invalid("mass", "needs at least one mass"));
         }
+        Ok(())
+    }
+
+    /// Propulsion, profile drag, cruise and the constant coefficients.
+    fn validate_flight(&self) -> Result<()> {
         let p = self.propulsion;
         if !(p.static_thrust.is_finite() && p.static_thrust >= 0.0 && p.thrust_per_speed.is_finite()) {
             return Err(invalid("propulsion", "needs finite, non-negative static thrust"));
@@ -727,6 +766,44 @@ impl AircraftDefinition {
             return Err(invalid(&format!("coefficients.{name}"), "must be finite"));
         }
         Ok(())
+    }
+
+    /// What is legal but suspicious in a valid definition, as sentences naming the field: at the
+    /// default shape, a mass more than [`SUSPICIOUS_RATIO`] reference spans from the origin of
+    /// the file's axes, or a surface whose span or mean chord is that many times larger or smaller
+    /// than the reference's (a unit slip: millimetres for metres, a number a thousand times off).
+    pub fn warnings(&self) -> Result<Vec<String>> {
+        let p = self.defaults();
+        let names = self.parameter_names();
+        let [_, chord, span] = self.reference_at(&p)?;
+        let off = |x: f64, of: f64| !(x <= SUSPICIOUS_RATIO * of && x * SUSPICIOUS_RATIO >= of);
+        let length = |x: f64| if (1e-3..1e4).contains(&x) { format!("{x:.4} m") } else { format!("{x:.3e} m") };
+        let mut warnings = Vec::new();
+        for (i, m) in self.mass.iter().enumerate() {
+            let d = m.position_at(&names, &p).norm();
+            if d > SUSPICIOUS_RATIO * span {
+                warnings.push(format!(
+                    "mass[{i}] ({:?}) lies {} from the origin, against a reference span of {}",
+                    m.name,
+                    length(d),
+                    length(span)
+                ));
+            }
+        }
+        for (i, s) in self.geometry(&p, Vector3::zeros())?.surfaces.iter().enumerate() {
+            let (c, b) = (s.wing.mean_aerodynamic_chord().0, s.wing.span());
+            if off(c, chord) || off(b, span) {
+                warnings.push(format!(
+                    "surfaces[{i}] ({:?}) has a span of {} and a mean chord of {}, against the reference's {} and {}",
+                    s.wing.name,
+                    length(b),
+                    length(c),
+                    length(span),
+                    length(chord)
+                ));
+            }
+        }
+        Ok(warnings)
     }
 
     /// The parameter values checked against the parameters: one per parameter, inside its range.
@@ -808,9 +885,17 @@ impl AircraftDefinition {
     /// Reads a definition from JSON and validates it; errors name the field and the reason.
     #[cfg(feature = "serde")]
     pub fn from_json(text: &str) -> Result<Self> {
-        let d: Self = serde_json::from_str(text).map_err(|e| GeometryError::Definition {
+        let mut json = serde_json::Deserializer::from_str(text);
+        let d: Self = serde_path_to_error::deserialize(&mut json).map_err(|e| {
+            let (path, inner) = (e.path().to_string(), e.inner());
+            GeometryError::Definition {
+                field: format!("{path} (line {}, column {})", inner.line(), inner.column()),
+                reason: inner.to_string(),
+            }
+        })?;
+        json.end().map_err(|e| GeometryError::Definition {
             field: format!("line {}, column {}", e.line(), e.column()),
-            reason: e.to_string(),
+            reason: format!("{e} after the definition"),
         })?;
         d.validate()?;
         Ok(d)

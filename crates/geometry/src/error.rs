@@ -99,6 +99,15 @@ pub enum GeometryError {
         /// The most negative y its chord line reaches, m.
         y: f64,
     },
+    /// A wing's sections are out of spanwise order: the surface turns back on itself at a section
+    /// (its segments either side point more than 90° apart in the y–z plane).
+    #[error("section {section} of {surface:?} turns the surface back on itself (sections out of spanwise order: its segments either side point more than 90° apart in y–z)")]
+    SectionsOutOfOrder {
+        /// The surface's name.
+        surface: String,
+        /// The index, as given, of the section where it turns back.
+        section: usize,
+    },
     /// Two consecutive sections of a wing coincide in the spanwise plane.
     #[error("sections {first} and {second} of {surface:?} are at the same spanwise station")]
     CoincidentSections {

@@ -118,6 +118,18 @@ impl Wing {
                 }
             }
         }
+        let given = match &wing.layout {
+            Layout::Independent(left) => vec![wing.sections.as_slice(), left.as_slice()],
+            _ => vec![wing.sections.as_slice()],
+        };
+        for sections in given {
+            for (k, w) in sections.windows(3).enumerate() {
+                let (a, b) = (w[1].leading_edge - w[0].leading_edge, w[2].leading_edge - w[1].leading_edge);
+                if a.y * b.y + a.z * b.z < 0.0 {
+                    return Err(GeometryError::SectionsOutOfOrder { surface: wing.name.clone(), section: k + 1 });
+                }
+            }
+        }
         if wing.is_mirrored() {
             // A twisted section of a steep half turns its chord line out of the half's side.
             let right = &wing.halves()[0];

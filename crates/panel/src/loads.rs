@@ -32,6 +32,12 @@ pub struct Coefficients {
 }
 
 impl Coefficients {
+    /// The six as an array $[C_L, C_D, C_Y, C_l, C_m, C_n]$ (the flight model's order,
+    /// `morph_dynamics_core::coefficient::Load::ALL`).
+    pub fn values(&self) -> [f64; 6] {
+        [self.lift, self.drag, self.side, self.roll, self.pitch, self.yaw]
+    }
+
     /// Every coefficient times `k`.
     pub fn scaled(self, k: f64) -> Self {
         Self {
@@ -195,9 +201,11 @@ pub struct StabilityDerivatives {
     /// $\partial C_{D,ff}/\partial\delta$, the Trefftz-plane drag's rate, for each control in the same
     /// order (empty where a solver does not give it).
     pub control_trefftz_drag: Vec<f64>,
-    /// Neutral point $x_{np} = x_\text{ref} - \bar c\\,C_{m\alpha}/C_{L\alpha}$ (geometry axes, m).
+    /// Neutral point $x_{np} = x_\text{ref} - \bar c\\,C_{m\alpha}/C_{L\alpha}$ (geometry axes, m);
+    /// NaN where the lift does not respond to α ([`MIN_LIFT_SLOPE`]).
     pub neutral_point: f64,
-    /// Static margin $-C_{m\alpha}/C_{L\alpha}$ about the reference point, fraction of the chord.
+    /// Static margin $-C_{m\alpha}/C_{L\alpha}$ about the reference point, fraction of the chord;
+    /// NaN where the lift does not respond to α ([`MIN_LIFT_SLOPE`]).
     pub static_margin: f64,
 }
 
@@ -252,4 +260,18 @@ pub(crate) fn trefftz_drag(strips: &[TrefftzStrip], a: &[f64], b: &[f64], core: 
         drag -= 0.5 * g * w.dot(&Point::new(-edge.y, edge.x));
     }
     drag
+}
+
+/// The smallest $|C_{L\alpha}|$, per radian, at which the neutral point and static margin are
+/// defined: 1 % of thin-airfoil theory's $2\pi$. Below it (a wing edge-on to the flow, at
+/// α = ±90°) the ratio $C_{m\alpha}/C_{L\alpha}$ is noise over nothing.
+pub const MIN_LIFT_SLOPE: f64 = 0.02 * std::f64::consts::PI;
+
+/// The static margin $-C_{m\alpha}/C_{L\alpha}$ of the α derivatives, NaN below [`MIN_LIFT_SLOPE`].
+pub(crate) fn static_margin(alpha: &Coefficients) -> f64 {
+    if alpha.lift.abs() >= MIN_LIFT_SLOPE {
+        -alpha.pitch / alpha.lift
+    } else {
+        f64::NAN
+    }
 }

@@ -420,7 +420,7 @@ impl PanelMethod {
         };
         let (v, r) = (flow.airspeed, &self.reference);
         let alpha = difference(&|f, s| f.alpha += s, 1.0)?.0;
-        let static_margin = -alpha.pitch / alpha.lift;
+        let static_margin = crate::loads::static_margin(&alpha);
         let mut d = StabilityDerivatives {
             alpha,
             beta: difference(&|f, s| f.beta += s, 1.0)?.0,

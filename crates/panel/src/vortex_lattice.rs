@@ -503,7 +503,7 @@ impl VortexLattice {
         let (v, r) = (flow.airspeed, &self.reference);
         let per_rate = |c: Coefficients, length: f64| c.scaled(2.0 * v / length);
         let alpha = d[0];
-        let static_margin = -alpha.pitch / alpha.lift;
+        let static_margin = crate::loads::static_margin(&alpha);
         Ok((
             solution,
             StabilityDerivatives {
@@ -661,6 +661,13 @@ impl VortexLattice {
                     / (q * self.reference.area)
             })
             .collect();
+        let finite = |c: &Coefficients| c.values().iter().all(|v| v.is_finite());
+        if !finite(&total.coefficients) {
+            return Err(PanelError::NonFinite("the loads"));
+        }
+        if !finite(&trefftz) {
+            return Err(PanelError::NonFinite("the Trefftz-plane coefficients"));
+        }
         let aspect = self.reference.span.powi(2) / self.reference.area;
         let solution = VlmSolution {
             gamma: gamma0,

@@ -7,7 +7,6 @@ use morph_dynamics_core::coefficient::{Coefficient, Load, Variable};
 use morph_dynamics_core::morph::Morphing;
 use morph_dynamics_core::schedule::Schedule;
 use morph_geometry::definition::AircraftDefinition;
-use morph_panel::flight::adapter::to_array;
 use morph_panel::flight::database::{self, DatabaseOptions};
 use morph_panel::flight::in_the_loop::{Between, LatticeInTheLoop, LoopOptions, Refresh};
 use nalgebra::Vector3;
@@ -166,7 +165,7 @@ mod coupled {
             model.loads(&later).unwrap();
         }
         let (increment, rings, wake_rings) = model.increment();
-        assert!(to_array(&increment).iter().all(|c| c.abs() < 1e-5), "{increment:?}");
+        assert!(increment.values().iter().all(|c| c.abs() < 1e-5), "{increment:?}");
         assert_eq!((rings, wake_rings), (256, 20 * 32));
     }
 

@@ -16,18 +16,6 @@ use morph_dynamics_core::aero::{loads_from_coefficients, AeroInput, AeroLoads, C
 use morph_dynamics_core::DynamicsError;
 use std::sync::Arc;
 
-/// The coefficients as the flight model's array $[C_L, C_D, C_Y, C_l, C_m, C_n]$ (the order of
-/// [`morph_dynamics_core::coefficient::Load::ALL`]).
-pub fn to_array(c: &Coefficients) -> [f64; 6] {
-    [c.lift, c.drag, c.side, c.roll, c.pitch, c.yaw]
-}
-
-/// The coefficients of an array in the order of [`to_array`].
-pub fn from_array(c: [f64; 6]) -> Coefficients {
-    let [lift, drag, side, roll, pitch, yaw] = c;
-    Coefficients { lift, drag, side, roll, pitch, yaw }
-}
-
 /// The solver's flow for a flight-model input: its airspeed, angles, body rates and density,
 /// with surface channel `k` ([`morph_dynamics_core::aero::Controls::surface`]) deflecting the
 /// control `channels[k]` (an empty name drives nothing). The rates are multiplied by
@@ -70,7 +58,7 @@ pub fn channels(controls: &[String]) -> Result<Vec<String>, PanelError> {
 /// The body-axis loads of coefficients on the reference area, chord and span `reference` (SI),
 /// at the input's dynamic pressure and flow directions, about the solver's reference point.
 pub fn loads(input: &AeroInput, reference: [f64; 3], c: &Coefficients) -> AeroLoads {
-    loads_from_coefficients(input, reference, to_array(c))
+    loads_from_coefficients(input, reference, c.values())
 }
 
 /// The coefficients with a profile drag $C_{D_0}$ added along the relative wind at sideslip

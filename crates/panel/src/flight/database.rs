@@ -99,7 +99,7 @@ pub fn keys(definition: &AircraftDefinition) -> Vec<Coefficient> {
 }
 
 fn of(c: &Coefficients, load: Load) -> f64 {
-    adapter::to_array(c)[load.index()]
+    c.values()[load.index()]
 }
 
 /// The coefficients of one shape (parameter values `p`), in the order of [`keys`].

@@ -434,7 +434,11 @@ impl<M: Motion> UnsteadyLattice<M> {
         }
 
         // 4. Loads.
-        Ok(self.loads(&previous, &force_points, wake_at_force, core2))
+        let loads = self.loads(&previous, &force_points, wake_at_force, core2);
+        if !(loads.loads.force.iter().chain(loads.loads.moment.iter()).all(|v| v.is_finite())) {
+            return Err(PanelError::NonFinite("the unsteady loads"));
+        }
+        Ok(loads)
     }
 
     /// Advances until `duration` seconds have passed since the start, returning every step's loads.

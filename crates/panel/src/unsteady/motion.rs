@@ -57,9 +57,13 @@ impl RigidMotion {
         Ok(Self { surfaces, alpha, pivot, reference, pitch: None, plunge: None })
     }
 
-    /// This motion with a harmonic pitch of amplitude `amplitude`, rad, at `omega`, rad/s.
+    /// This motion with a harmonic pitch of amplitude `amplitude`, rad (below a quarter turn), at
+    /// `omega`, rad/s.
     pub fn with_pitch(self, amplitude: f64, omega: f64) -> Result<Self> {
         check("pitch amplitude", amplitude)?;
+        if amplitude.abs() >= std::f64::consts::FRAC_PI_2 {
+            return Err(PanelError::Flow { name: "pitch amplitude", value: amplitude, valid: "below a quarter turn" });
+        }
         check("pitch frequency", omega)?;
         Ok(Self { pitch: Some((amplitude, omega)), ..self })
     }
