@@ -7,8 +7,8 @@
 //! `CL_<name>`, `CY_<name>`, `Cl_<name>`, `Cm_<name>`, `Cn_<name>` and `CDff_<name>`, **per radian**.
 //! Reference quantities and point come from the file, as AVL uses them.
 //! `--method panel` runs the source–doublet panel method instead, on closed meshes built from the
-//! sections' `NACA`/`AFILE` shapes (every surface needs a thick section), printing the keys that apply
-//! (it models no control deflections). Its `CYp` includes the suction on the wing tips' side faces,
+//! sections' `NACA`/`AFILE` shapes (every surface needs a thick section), printing the keys that apply;
+//! its controls turn the normals of the panels aft of each hinge, upper and lower. Its `CYp` includes the suction on the wing tips' side faces,
 //! which grows with lift and which a lattice of zero thickness does not have.
 //!
 //! ```text

@@ -32,14 +32,15 @@
 
 mod common;
 
-use common::{line_plot, output_folder, thesis_morph, Series};
+use common::{line_plot, output_folder, Series};
 use morph_dynamics::control::trim::{trim, Trim, TrimBounds, TrimTarget};
 use morph_dynamics::dynamics::aero::{AeroInput, AeroModel, TableAero};
 use morph_dynamics::dynamics::aircraft::{Aircraft, State};
 use morph_dynamics::dynamics::atmosphere::isa;
 use morph_dynamics::dynamics::builtin;
+use morph_dynamics::dynamics::builtin::thesis_morph;
 use morph_dynamics::dynamics::definition;
-use morph_dynamics::dynamics::lag::MorphLag;
+use morph_dynamics::dynamics::lag::{fit_lag, LagFit, LagSample, MorphLag};
 use morph_dynamics::dynamics::morph::Morphing;
 use morph_dynamics::dynamics::scenario::{self, Scenario};
 use morph_dynamics::geometry::definition::AircraftDefinition;
@@ -215,7 +216,7 @@ fn run_case(
     let rows = coefficients(file, morphing, &tables_aircraft, &loop_aero, &trimmed, duration)?;
     let c = file.reference_at(&file.defaults())?[1];
     let k = std::f64::consts::PI * c / (2.0 * file.cruise.speed * duration);
-    let lags = Lags::of(&rows);
+    let lags = Lags::of(&rows)?;
     let flights = fly_all(file, morphing, &tables_aircraft, &trimmed, duration, target, &lags)?;
     Ok(Case { kind, duration, rows, flights, lags, k })
 }
@@ -322,47 +323,44 @@ struct Lags {
     cm_motion: f64,
     cl_departure: f64,
     cm_departure: f64,
-    /// The static part of the lift's departure: (a, b).
-    static_lift: [f64; 2],
+    /// The lift's fit, for its static part.
+    static_lift: LagFit,
 }
 
 impl Lags {
-    fn of(rows: &[Row]) -> Self {
-        // (a, b, τ) for one coefficient of one model.
-        let fit = |k: usize, model: fn(&Row) -> f64| -> [f64; 3] {
-            let departure = |r: &Row| model(r) - r.frozen[k];
-            let (first, last) = (&rows[0], &rows[rows.len() - 1]);
-            let (a, b) = (departure(first), departure(last) - departure(first));
-            let (mut num, mut den) = (0.0, 0.0);
-            for w in rows.windows(3) {
-                let rate = (w[2].frozen[k] - w[0].frozen[k]) / (w[2].t - w[0].t);
-                num += (departure(&w[1]) - a - b * w[1].fraction) * rate;
-                den += rate * rate;
-            }
-            [a, b, if den > 0.0 { -num / den } else { 0.0 }]
+    fn of(rows: &[Row]) -> Result<Self> {
+        // The lag of one coefficient of one model against the frozen wing (`dynamics::lag`).
+        let fit = |k: usize, model: fn(&Row) -> f64| {
+            let samples: Vec<LagSample> = rows
+                .iter()
+                .map(|r| LagSample { time: r.t, progress: r.fraction, quasi_steady: r.frozen[k], value: model(r) })
+                .collect();
+            fit_lag(&samples)
         };
-        let departure = |k: usize, [a, b, _]: [f64; 3]| {
+        let departure = |k: usize, fit: &LagFit| {
             let values = rows.iter().map(|r| r.frozen[k]);
             let change = values.clone().fold(f64::NEG_INFINITY, f64::max) - values.fold(f64::INFINITY, f64::min);
-            let most =
-                rows.iter().map(|r| (r.unsteady[k] - r.frozen[k] - a - b * r.fraction).abs()).fold(0.0, f64::max);
+            let most = rows
+                .iter()
+                .map(|r| (r.unsteady[k] - r.frozen[k] - fit.static_part(r.fraction)).abs())
+                .fold(0.0, f64::max);
             100.0 * most / change.max(1e-12)
         };
-        let (lift, moment) = (fit(0, |r| r.unsteady[0]), fit(1, |r| r.unsteady[1]));
-        Self {
-            cl: lift[2],
-            cm: moment[2],
-            cl_motion: fit(0, |r| r.moving[0])[2],
-            cm_motion: fit(1, |r| r.moving[1])[2],
-            cl_departure: departure(0, lift),
-            cm_departure: departure(1, moment),
-            static_lift: [lift[0], lift[1]],
-        }
+        let (lift, moment) = (fit(0, |r| r.unsteady[0])?, fit(1, |r| r.unsteady[1])?);
+        Ok(Self {
+            cl: lift.lag,
+            cm: moment.lag,
+            cl_motion: fit(0, |r| r.moving[0])?.lag,
+            cm_motion: fit(1, |r| r.moving[1])?.lag,
+            cl_departure: departure(0, &lift),
+            cm_departure: departure(1, &moment),
+            static_lift: lift,
+        })
     }
 
     /// The static part of the lift's departure at a sample.
     fn static_cl(&self, r: &Row) -> f64 {
-        self.static_lift[0] + self.static_lift[1] * r.fraction
+        self.static_lift.static_part(r.fraction)
     }
 }
 

@@ -34,7 +34,7 @@ use morph_dynamics::dynamics::roll::{
 };
 use morph_dynamics::dynamics::schedule::Schedule;
 use morph_dynamics::dynamics::table::{Axis, Grid};
-use morph_dynamics::geometry::definition::{AircraftDefinition, ControlDefinition, MorphParameter, Value};
+use morph_dynamics::geometry::definition::{AircraftDefinition, ControlDefinition};
 use morph_dynamics::geometry::{Airfoil, Lattice, LiftingSurface, Naca4, Reference, Spacing, TelescopingWing};
 use morph_dynamics::nalgebra::{Vector1, Vector3};
 use morph_dynamics::panel::flight::database::{self, DatabaseOptions};
@@ -69,15 +69,7 @@ impl Mav {
     /// own, `left_span` (its last): span morphing used asymmetrically, as a roll control; and with
     /// ailerons to compare it with.
     fn asymmetric(&self) -> Result<AircraftDefinition> {
-        let mut file = self.file.clone();
-        file.parameters.push(MorphParameter::new("left_span", 0.0, 1.0, 0.0));
-        let on_the_left = |v: &mut Value| {
-            if let Value::Linear { per, .. } = v {
-                if let Some(slope) = per.remove("span") {
-                    per.insert("left_span".into(), slope);
-                }
-            }
-        };
+        let mut file = self.file.with_left_half_on("wing", "span", "left_span", &["left tip section"])?;
         let wing = file.surfaces.iter_mut().find(|s| s.name == "wing").ok_or("no wing")?;
         // Ailerons on the outer 40 % of each half, so that the lattice gives their rolling and
         // (adverse) yawing moments as it gives the extended tip's.
@@ -89,11 +81,6 @@ impl Mav {
             gain: 1.0,
             duplicate_sign: -1.0,
         });
-        let mut left = wing.shape.clone();
-        on_the_left(&mut left.span);
-        wing.left = Some(left);
-        let tip = file.mass.iter_mut().find(|m| m.name == "left tip section").ok_or("no left tip section")?;
-        tip.position.iter_mut().for_each(on_the_left);
         file.validate()?;
         Ok(file)
     }

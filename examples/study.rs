@@ -94,7 +94,7 @@ fn run() -> Result<()> {
     bar.finish_and_clear();
     let solver = match args.method {
         Method::VortexLattice => "vortex lattice",
-        Method::Panel => "source-doublet panel method (control derivatives from the vortex lattice)",
+        Method::Panel => "source-doublet panel method (controls by the turned normals aft of each hinge)",
     };
     let header = format!(
         "Coefficients of {} over its morph grid ({} nodes), {solver}, about each shape's centre of gravity,\n\

@@ -20,9 +20,9 @@
 
 mod common;
 
-use common::{line_plot, output_folder, thesis_morph, time_coloured_plot, Series, TimedSeries};
+use common::{line_plot, output_folder, time_coloured_plot, Series, TimedSeries};
 use morph_dynamics::control::frozen::{
-    along_trajectory, frozen_response, ltv_response, modes_of_sequence, rate_ratio, FrozenModes,
+    along_trajectory, modes_of_sequence, prediction_errors, rate_ratio, FrozenModes,
 };
 use morph_dynamics::control::lateral_hold::{LateralHold, LateralWeights, ScheduledLateralHold};
 use morph_dynamics::control::linearize::{Scheme, StateSpace};
@@ -35,6 +35,7 @@ use morph_dynamics::control::trim::{trim, Trim, TrimBounds, TrimTarget};
 use morph_dynamics::dynamics::aero::{Controls, TableAero};
 use morph_dynamics::dynamics::aircraft::{Aircraft, State};
 use morph_dynamics::dynamics::builtin;
+use morph_dynamics::dynamics::builtin::thesis_morph;
 use morph_dynamics::dynamics::coefficient::{Coefficient, Load, Variable};
 use morph_dynamics::dynamics::definition;
 use morph_dynamics::dynamics::history::TimeHistory;
@@ -44,7 +45,7 @@ use morph_dynamics::dynamics::morph::Morphing;
 use morph_dynamics::dynamics::scenario::{self, ControlLaw, Scenario};
 use morph_dynamics::dynamics::table::{Bounds, CoefficientTables};
 use morph_dynamics::geometry::definition::AircraftDefinition;
-use morph_dynamics::nalgebra::{Complex, DMatrix, DVector};
+use morph_dynamics::nalgebra::{Complex, DMatrix};
 use morph_dynamics::panel::flight::database::{self, DatabaseOptions};
 use std::error::Error;
 use std::fmt::Write as _;
@@ -420,9 +421,8 @@ fn fly_with_states(
     Ok((history, run))
 }
 
-/// The frozen-time and the LTV model's predictions of a perturbation (Δw = 0.1 m/s at the morph's
-/// start) against the nonlinear model's, over the morph and 20 s after it: the relative L2 errors
-/// of the pitch-rate response.
+/// The frozen-time and LTV models' errors on a perturbation (Δw = 0.1 m/s) of a run from the
+/// morph's start to 20 s after its end ([`prediction_errors`]).
 fn perturbation_check(
     aircraft: &Aircraft<TableAero>,
     run: &Trajectory<12>,
@@ -432,21 +432,8 @@ fn perturbation_check(
 ) -> Result<(f64, f64)> {
     let start = run.times.iter().position(|&t| t >= MORPH_START - 1e-9).ok_or("the run starts after the morph")?;
     let end = run.times.iter().position(|&t| t >= MORPH_START + duration + 20.0).unwrap_or(run.times.len() - 1);
-    let (times, nominal) = (&run.times[start..=end], &run.states[start..=end]);
-    let mut x0 = nominal[0];
-    x0[2] += 0.1;
-    let perturbed = rk4(|t, x| aircraft.derivative(t, x, controls), times[0], x0, times[times.len() - 1], STEP, 10)?;
-    let lon = |x: &State| DVector::from_vec(vec![x[0], x[2], x[4], x[7], -x[11]]);
-    let truth: Vec<DVector<f64>> = perturbed.states.iter().zip(nominal).map(|(p, n)| lon(p) - lon(n)).collect();
-    let relative = |predicted: &[DVector<f64>]| {
-        let (e, s) = predicted
-            .iter()
-            .zip(&truth)
-            .fold((0.0, 0.0), |(e, s), (p, t)| (e + (p[2] - t[2]).powi(2), s + t[2].powi(2)));
-        (e / s).sqrt()
-    };
-    let a = &a[start..=end];
-    Ok((relative(&frozen_response(times, &a[0], &truth[0])), relative(&ltv_response(times, a, &truth[0]))))
+    let (times, states) = (&run.times[start..=end], &run.states[start..=end]);
+    Ok(prediction_errors(aircraft, times, states, &a[start..=end], controls, 0.1, STEP, 10)?)
 }
 
 /// `frozen_modes_<kind>_T<duration>.csv`: the tracked frozen-time modes along a run.

@@ -14,7 +14,7 @@ use morph_dynamics::dynamics::definition;
 use morph_dynamics::dynamics::morph::{MorphState, Morphing};
 use morph_dynamics::dynamics::nalgebra::Vector3;
 use morph_dynamics::dynamics::table::{Axis, Bounds, CoefficientTables, Grid};
-use morph_dynamics::geometry::definition::{AircraftDefinition, ControlDefinition, MorphParameter, Value};
+use morph_dynamics::geometry::definition::{AircraftDefinition, ControlDefinition, Value};
 use morph_dynamics::geometry::{GeometryError, Lattice};
 use morph_dynamics::panel::flight::database::{self, DatabaseOptions, Method};
 use morph_dynamics::panel::{FlowCondition, VlmOptions, VortexLattice};
@@ -271,15 +271,7 @@ proptest! {
 /// The glider with its left wing half on a span parameter of its own, `left_span` (its tip mass
 /// with it): asymmetric span morphing.
 fn asymmetric_glider() -> AircraftDefinition {
-    let mut def = glider();
-    def.parameters.push(MorphParameter::new("left_span", 0.0, 1.0, 0.0));
-    let mut left = def.surfaces[0].shape.clone();
-    left.span = Value::linear(1.4, &[("left_span", 0.4)]);
-    def.surfaces[0].left = Some(left);
-    let tip = def.mass.iter_mut().find(|m| m.name == "left tip").unwrap();
-    tip.position[1] = Value::linear(-0.55, &[("left_span", -0.2)]);
-    def.validate().unwrap();
-    def
+    glider().with_left_half_on("wing", "span", "left_span", &["left tip"]).unwrap()
 }
 
 /// The lattice of the asymmetric shape, whole: with equal halves it is the symmetric glider (every

@@ -11,8 +11,6 @@ use morph_dynamics::dynamics::aircraft::{Aircraft, State};
 use morph_dynamics::dynamics::builtin;
 use morph_dynamics::dynamics::definition;
 use morph_dynamics::dynamics::integrate::{rk4, Trajectory};
-use morph_dynamics::dynamics::morph::Morphing;
-use morph_dynamics::dynamics::schedule::Schedule;
 use morph_dynamics::dynamics::table::Grid;
 use morph_dynamics::geometry::definition::AircraftDefinition;
 use morph_dynamics::nalgebra::Complex;
@@ -45,9 +43,7 @@ fn aero() -> &'static TableAero {
 }
 
 fn aircraft(sweep_to: f64, span_to: f64, duration: f64) -> Aircraft<TableAero> {
-    let schedule =
-        |to: f64| if to == 0.0 { Schedule::constant(0.0) } else { Schedule::ramp(0.0, to, START, START + duration) };
-    let morphing = Morphing::from([schedule(sweep_to).unwrap(), schedule(span_to).unwrap()]);
+    let morphing = builtin::thesis_morph(sweep_to, span_to, START, duration).unwrap();
     definition::aircraft(&builtin::definition(), morphing, aero().clone()).unwrap()
 }
 

@@ -21,25 +21,6 @@ pub fn output_folder(example: &str) -> std::io::Result<PathBuf> {
     Ok(out)
 }
 
-/// The thesis's open-loop morphs of the default aircraft (sweep, span change): each parameter that
-/// moves ramps from 0 to its end value over `duration` seconds from `start`, the others stay at 0.
-pub fn thesis_morph(
-    sweep_to: f64,
-    span_to: f64,
-    start: f64,
-    duration: f64,
-) -> Result<morph_dynamics::dynamics::morph::Morphing, morph_dynamics::dynamics::DynamicsError> {
-    use morph_dynamics::dynamics::schedule::Schedule;
-    let schedule = |to: f64| {
-        if to == 0.0 {
-            Schedule::constant(0.0)
-        } else {
-            Schedule::ramp(0.0, to, start, start + duration)
-        }
-    };
-    Ok(morph_dynamics::dynamics::morph::Morphing::from([schedule(sweep_to)?, schedule(span_to)?]))
-}
-
 /// Prints the JSON a command-line example made, or its error on stderr with exit code 2.
 pub fn print_json(example: &str, result: Result<String, String>) -> ExitCode {
     match result {

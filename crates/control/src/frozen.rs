@@ -11,6 +11,7 @@ use crate::longitudinal::linearize_longitudinal_at;
 use crate::modes::{modes, Mode, ModeKind};
 use morph_dynamics_core::aero::{AeroModel, Controls};
 use morph_dynamics_core::aircraft::{Aircraft, State};
+use morph_dynamics_core::integrate::rk4;
 use nalgebra::{DMatrix, DVector};
 
 /// The frozen-time modes at one instant.
@@ -66,6 +67,42 @@ pub fn ltv_response(times: &[f64], a: &[DMatrix<f64>], dx0: &DVector<f64>) -> Ve
 /// The frozen-time model's response to `dx0` at `times[0]`: $A(t_0)$ held, $e^{A(t_0)(t - t_0)}\delta x_0$.
 pub fn frozen_response(times: &[f64], a0: &DMatrix<f64>, dx0: &DVector<f64>) -> Vec<DVector<f64>> {
     times.iter().map(|&t| (a0 * (t - times[0])).exp() * dx0).collect()
+}
+
+/// How well the frozen-time and the LTV models predict a perturbation of a run: the nonlinear
+/// model is flown again from the run's first state with the body-axis $w$ raised by `dw`, m/s
+/// (RK4 at `step`, recording every `record_every`-th step, as the run was made so that the two
+/// share their times), and each model's prediction of the longitudinal perturbation
+/// $(u, w, q, \theta, h)$ is compared with it on the pitch rate, the fastest and the most sensitive
+/// to the changing model: $\lVert q_\text{model} - q\rVert_2 / \lVert q\rVert_2$ over the times. `a` holds
+/// the longitudinal $A(t)$ along the run ([`along_trajectory`]). Returns (frozen, LTV).
+#[allow(clippy::too_many_arguments)] // the run, its linearisations and the perturbation's integration
+pub fn prediction_errors<A: AeroModel>(
+    aircraft: &Aircraft<A>,
+    times: &[f64],
+    states: &[State],
+    a: &[DMatrix<f64>],
+    controls: &Controls,
+    dw: f64,
+    step: f64,
+    record_every: usize,
+) -> Result<(f64, f64)> {
+    let (Some(&t0), Some(&t1), Some(first)) = (times.first(), times.last(), states.first()) else {
+        return Ok((0.0, 0.0));
+    };
+    let mut x0 = *first;
+    x0[2] += dw;
+    let perturbed = rk4(|t, x| aircraft.derivative(t, x, controls), t0, x0, t1, step, record_every)?;
+    let lon = |x: &State| DVector::from_vec(vec![x[0], x[2], x[4], x[7], -x[11]]);
+    let truth: Vec<DVector<f64>> = perturbed.states.iter().zip(states).map(|(p, n)| lon(p) - lon(n)).collect();
+    let relative = |predicted: &[DVector<f64>]| {
+        let (e, s) = predicted
+            .iter()
+            .zip(&truth)
+            .fold((0.0, 0.0), |(e, s), (p, t)| (e + (p[2] - t[2]).powi(2), s + t[2].powi(2)));
+        (e / s).sqrt()
+    };
+    Ok((relative(&frozen_response(times, &a[0], &truth[0])), relative(&ltv_response(times, a, &truth[0]))))
 }
 
 /// How fast the system changes against how fast its modes are, at each instant:

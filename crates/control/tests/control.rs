@@ -286,8 +286,7 @@ fn scheduled_altitude_hold_places_its_poles_at_every_grid_point() {
 /// own discretisation adds nothing visible). The frozen-time model's error does not shrink so.
 #[test]
 fn ltv_model_predicts_small_perturbations_through_a_morph() {
-    use morph_control::frozen::{along_trajectory, frozen_response, ltv_response};
-    use nalgebra::DVector;
+    use morph_control::frozen::{along_trajectory, prediction_errors};
     let (t0, duration) = (1.0, 4.0);
     let morphing =
         Morphing::from([Schedule::constant(0.0).unwrap(), Schedule::ramp(0.0, 1.0, t0, t0 + duration).unwrap()]);
@@ -296,24 +295,10 @@ fn ltv_model_predicts_small_perturbations_through_a_morph() {
     let f = |t: f64, x: &morph_dynamics_core::aircraft::State| flying.derivative(t, x, &initial.controls);
     let nominal = rk4(f, t0, initial.state, t0 + 12.0, 0.01, 10).unwrap();
     let a = along_trajectory(&flying, &nominal.times, &nominal.states, &|_, _| initial.controls).unwrap();
-    let lon = |x: &morph_dynamics_core::aircraft::State| DVector::from_vec(vec![x[0], x[2], x[4], x[7], -x[11]]);
     let errors = |dw: f64| {
-        let mut x0 = nominal.states[0];
-        x0[2] += dw;
-        let perturbed = rk4(f, t0, x0, t0 + 12.0, 0.01, 10).unwrap();
-        let truth: Vec<DVector<f64>> =
-            perturbed.states.iter().zip(&nominal.states).map(|(p, n)| lon(p) - lon(n)).collect();
-        let dx0 = &truth[0];
-        let relative = |predicted: &[DVector<f64>]| {
-            // The pitch rate's response, the fastest and the most sensitive to the changing model.
-            let (mut e, mut s) = (0.0, 0.0);
-            for (p, t) in predicted.iter().zip(&truth) {
-                e += (p[2] - t[2]).powi(2);
-                s += t[2].powi(2);
-            }
-            (e / s).sqrt()
-        };
-        (relative(&ltv_response(&nominal.times, &a, dx0)), relative(&frozen_response(&nominal.times, &a[0], dx0)))
+        let (frozen, ltv) =
+            prediction_errors(&flying, &nominal.times, &nominal.states, &a, &initial.controls, dw, 0.01, 10).unwrap();
+        (ltv, frozen)
     };
     let ((ltv, frozen), (ltv_half, _)) = (errors(0.05), errors(0.025));
     assert!(ltv < 0.01, "LTV error {ltv}");

@@ -48,6 +48,7 @@ use crate::coefficient::{Coefficient, Load, Variable};
 use crate::definition;
 use crate::error::Result;
 use crate::morph::Morphing;
+use crate::schedule::Schedule;
 use crate::table::CoefficientTables;
 use morph_geometry::definition::AircraftDefinition;
 
@@ -109,6 +110,20 @@ pub fn aero() -> Result<TableAero> {
 pub fn aircraft(morphing: Morphing) -> Result<Aircraft<TableAero>> {
     let file = definition();
     definition::aircraft(&file, morphing, table_aero(&file, surfaces_of(&file)?)?)
+}
+
+/// The thesis's open-loop morphs of the default aircraft (its Figures 3.2–3.16): each of sweep,
+/// rad, and span change, fraction, that moves ramps linearly from 0 to its end value over
+/// `duration` seconds from `start`; one whose end value is 0 stays at 0.
+pub fn thesis_morph(sweep_to: f64, span_to: f64, start: f64, duration: f64) -> Result<Morphing> {
+    let schedule = |to: f64| {
+        if to == 0.0 {
+            Schedule::constant(0.0)
+        } else {
+            Schedule::ramp(0.0, to, start, start + duration)
+        }
+    };
+    Ok(Morphing::from([schedule(sweep_to)?, schedule(span_to)?]))
 }
 
 #[cfg(test)]

@@ -85,6 +85,63 @@ impl<A: AeroModel> AeroModel for MorphLag<A> {
     }
 }
 
+/// One sample of a coefficient through a morph: the time, the morph's progress (0 at its start,
+/// 1 at its end), the quasi-steady value (the frozen shape's) and the value whose lag is fitted.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LagSample {
+    /// Time, s.
+    pub time: f64,
+    /// The morph's progress, 0 to 1.
+    pub progress: f64,
+    /// The quasi-steady coefficient of the instant's shape.
+    pub quasi_steady: f64,
+    /// The coefficient fitted.
+    pub value: f64,
+}
+
+/// A coefficient's departure from its quasi-steady value through a morph, as a static part linear
+/// in the morph's progress $f$ and a lag: $C - C_\text{qs} \approx a + b f - \tau\,\dot C_\text{qs}$.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LagFit {
+    /// The lag τ, s (negative: a lead); [`MorphLag`] takes it.
+    pub lag: f64,
+    /// The static departure at the start, $a$ (a model's own offset at a still shape).
+    pub static_start: f64,
+    /// Its change to the end, $b$.
+    pub static_change: f64,
+}
+
+impl LagFit {
+    /// The static part of the departure at a progress $f$: $a + b f$.
+    pub fn static_part(&self, progress: f64) -> f64 {
+        self.static_start + self.static_change * progress
+    }
+}
+
+/// The lag of `samples` (in time order, the first and last at still shapes): the static part from
+/// the first and last samples' departures, the lag the least-squares fit of the rest against the
+/// quasi-steady rate (central differences of neighbouring samples). An error for fewer than three
+/// samples or times out of order; a zero lag where the quasi-steady value does not change.
+pub fn fit_lag(samples: &[LagSample]) -> Result<LagFit> {
+    if samples.len() < 3 || samples.windows(2).any(|w| !(w[1].time > w[0].time)) {
+        return Err(crate::DynamicsError::OutOfRange {
+            name: "lag samples",
+            value: samples.len() as f64,
+            valid: "at least three, in time order",
+        });
+    }
+    let departure = |s: &LagSample| s.value - s.quasi_steady;
+    let (a, last) = (departure(&samples[0]), departure(&samples[samples.len() - 1]));
+    let b = last - a;
+    let (mut num, mut den) = (0.0, 0.0);
+    for w in samples.windows(3) {
+        let rate = (w[2].quasi_steady - w[0].quasi_steady) / (w[2].time - w[0].time);
+        num += (departure(&w[1]) - a - b * w[1].progress) * rate;
+        den += rate * rate;
+    }
+    Ok(LagFit { lag: if den > 0.0 { -num / den } else { 0.0 }, static_start: a, static_change: b })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -131,5 +188,29 @@ mod tests {
         let none = MorphLag::new(table(), morphing, 0.0, 0.0).unwrap();
         assert_eq!(none.loads(&input(1.0)).unwrap(), plain.loads(&input(1.0)).unwrap());
         assert!(MorphLag::new(table(), morphing, f64::NAN, 0.0).is_err());
+    }
+
+    /// A value that is the quasi-steady one of a moment earlier, plus a static offset growing with
+    /// the morph: the fit gives back the delay (to its second-order error, (τ/T)²) and the offset.
+    #[test]
+    fn the_fit_recovers_a_delay_and_a_static_offset() {
+        let (tau, duration) = (0.03, 2.0);
+        let smooth = |t: f64| {
+            let f = (t / duration).clamp(0.0, 1.0);
+            f * f * (3.0 - 2.0 * f)
+        };
+        let samples: Vec<LagSample> = (0..=400)
+            .map(|k| {
+                let time = -0.5 + 3.0 * f64::from(k) / 400.0;
+                let progress = smooth(time);
+                let quasi_steady = 0.4 - 0.1 * progress;
+                let value = 0.4 - 0.1 * smooth(time - tau) + 0.002 + 0.001 * progress;
+                LagSample { time, progress, quasi_steady, value }
+            })
+            .collect();
+        let fit = fit_lag(&samples).unwrap();
+        assert!((fit.lag - tau).abs() < 1e-3 * tau, "{fit:?}");
+        assert!((fit.static_part(0.0) - 0.002).abs() < 1e-12 && (fit.static_change - 0.001).abs() < 1e-12, "{fit:?}");
+        assert!(fit_lag(&samples[..2]).is_err());
     }
 }

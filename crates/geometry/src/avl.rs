@@ -253,57 +253,60 @@ impl Parser<'_> {
                     self.numbers("section polar data", 1)?;
                 }
                 "SECT" => self.section(&mut block)?,
-                "NACA" | "AFIL" | "AIRF" | "CONT" | "DESI" => {
-                    let section =
-                        block.sections.last_mut().ok_or_else(|| error(line, format!("{word} before any SECTION")))?;
-                    match word.as_str() {
-                        "NACA" => {
-                            let (l, code) = self.next_line("a NACA designation")?;
-                            section.0.airfoil = Naca4::parse(&code).map_err(|e| error(l, e.to_string()))?.into();
-                        }
-                        "AFIL" => {
-                            let (l, file) = self.next_line("an airfoil file name")?;
-                            let path = self.folder.map_or_else(|| Path::new(&file).to_path_buf(), |f| f.join(&file));
-                            let text = std::fs::read_to_string(&path)
-                                .map_err(|e| error(l, format!("{}: {e}", path.display())))?;
-                            let airfoil = CoordinateAirfoil::parse_dat(&text).map_err(|e| error(l, e.to_string()))?;
-                            section.0.airfoil = Airfoil::Coordinates(airfoil);
-                        }
-                        "AIRF" => {
-                            let mut coordinates = vec![format!("{} inline", block.name)];
-                            while let Some((_, t)) = self.lines.get(self.at) {
-                                if keyword(t).is_some() {
-                                    break;
-                                }
-                                coordinates.push(t.clone());
-                                self.at += 1;
-                            }
-                            let airfoil = CoordinateAirfoil::parse_dat(&coordinates.join("\n"))
-                                .map_err(|e| error(line, e.to_string()))?;
-                            section.0.airfoil = Airfoil::Coordinates(airfoil);
-                        }
-                        "CONT" => {
-                            let (l, text) = self.next_line("name gain Xhinge XYZhvec SgnDup")?;
-                            let mut words = text.split_whitespace();
-                            let name = words.next().unwrap_or_default().to_string();
-                            let rest: Vec<&str> = words.collect();
-                            let v = parse_numbers(l, &rest.join(" "), "gain Xhinge XYZhvec SgnDup", 6)?;
-                            let axis = Vector3::new(v[2], v[3], v[4]);
-                            section.0.controls.push(SectionControl {
-                                name,
-                                gain: v[0],
-                                hinge: v[1],
-                                axis: (axis.norm() > 0.0).then_some(axis),
-                                duplicate_sign: v[5],
-                            });
-                        }
-                        _ => {}
-                    }
-                }
+                "NACA" | "AFIL" | "AIRF" | "CONT" | "DESI" => self.section_keyword(&word, line, &mut block)?,
                 _ => return Err(error(line, format!("unknown keyword {text:?}"))),
             }
         }
         block.build()
+    }
+
+    /// A keyword that belongs to the last section: its airfoil (`NACA`, `AFILE`, `AIRFOIL`), a
+    /// control, or a design variable.
+    fn section_keyword(&mut self, word: &str, line: usize, block: &mut SurfaceBlock) -> Result<()> {
+        let section = block.sections.last_mut().ok_or_else(|| error(line, format!("{word} before any SECTION")))?;
+        match word {
+            "NACA" => {
+                let (l, code) = self.next_line("a NACA designation")?;
+                section.0.airfoil = Naca4::parse(&code).map_err(|e| error(l, e.to_string()))?.into();
+            }
+            "AFIL" => {
+                let (l, file) = self.next_line("an airfoil file name")?;
+                let path = self.folder.map_or_else(|| Path::new(&file).to_path_buf(), |f| f.join(&file));
+                let text = std::fs::read_to_string(&path).map_err(|e| error(l, format!("{}: {e}", path.display())))?;
+                let airfoil = CoordinateAirfoil::parse_dat(&text).map_err(|e| error(l, e.to_string()))?;
+                section.0.airfoil = Airfoil::Coordinates(airfoil);
+            }
+            "AIRF" => {
+                let mut coordinates = vec![format!("{} inline", block.name)];
+                while let Some((_, t)) = self.lines.get(self.at) {
+                    if keyword(t).is_some() {
+                        break;
+                    }
+                    coordinates.push(t.clone());
+                    self.at += 1;
+                }
+                let airfoil =
+                    CoordinateAirfoil::parse_dat(&coordinates.join("\n")).map_err(|e| error(line, e.to_string()))?;
+                section.0.airfoil = Airfoil::Coordinates(airfoil);
+            }
+            "CONT" => {
+                let (l, text) = self.next_line("name gain Xhinge XYZhvec SgnDup")?;
+                let mut words = text.split_whitespace();
+                let name = words.next().unwrap_or_default().to_string();
+                let rest: Vec<&str> = words.collect();
+                let v = parse_numbers(l, &rest.join(" "), "gain Xhinge XYZhvec SgnDup", 6)?;
+                let axis = Vector3::new(v[2], v[3], v[4]);
+                section.0.controls.push(SectionControl {
+                    name,
+                    gain: v[0],
+                    hinge: v[1],
+                    axis: (axis.norm() > 0.0).then_some(axis),
+                    duplicate_sign: v[5],
+                });
+            }
+            _ => {}
+        }
+        Ok(())
     }
 
     fn section(&mut self, block: &mut SurfaceBlock) -> Result<()> {

@@ -95,6 +95,17 @@ impl Value {
         per.into_iter().flatten().map(|(n, s)| (n.as_str(), *s))
     }
 
+    /// The same value with its slope on parameter `from` (if any) on parameter `to` instead.
+    pub fn moved_to(&self, from: &str, to: &str) -> Self {
+        let mut v = self.clone();
+        if let Value::Linear { per, .. } = &mut v {
+            if let Some(slope) = per.remove(from) {
+                *per.entry(to.to_string()).or_insert(0.0) += slope;
+            }
+        }
+        v
+    }
+
     fn check(&self, field: &str, names: &[String]) -> Result<()> {
         let (base, per) = match self {
             Value::Fixed(v) => (*v, None),
@@ -292,6 +303,20 @@ impl ShapeDefinition {
             dihedral: v(&self.dihedral),
             twist: v(&self.twist),
         }
+    }
+
+    fn values_mut(&mut self) -> [&mut Value; 9] {
+        [
+            &mut self.thickness,
+            &mut self.camber,
+            &mut self.camber_position,
+            &mut self.span,
+            &mut self.root_chord,
+            &mut self.tip_chord,
+            &mut self.sweep,
+            &mut self.dihedral,
+            &mut self.twist,
+        ]
     }
 
     fn values(&self) -> [(&'static str, &Value); 9] {
@@ -862,6 +887,39 @@ impl AircraftDefinition {
                 Ok([wing.area(), wing.mean_aerodynamic_chord().0, wing.span()])
             }
         }
+    }
+
+    /// The definition with the left half of `surface` morphing on a new parameter `left` (range
+    /// 0 to 1, default 0) where its right half follows `parameter`: every shape freedom of the left
+    /// half, and every mass named in `left_masses`, takes its slope on `parameter` onto `left`. The
+    /// morph is then asymmetric (span morphing as a roll control); with `left` equal to
+    /// `parameter` the shape is the original one.
+    pub fn with_left_half_on(&self, surface: &str, parameter: &str, left: &str, left_masses: &[&str]) -> Result<Self> {
+        let mut d = self.clone();
+        let range = d.parameters.iter().find(|p| p.name == parameter).map(|p| (p.min, p.max, p.default));
+        let (min, max, default) =
+            range.ok_or_else(|| invalid("parameters", &format!("has no parameter {parameter:?}")))?;
+        d.parameters.push(MorphParameter::new(left, min, max, default));
+        let s = d
+            .surfaces
+            .iter_mut()
+            .find(|s| s.name == surface)
+            .ok_or_else(|| invalid("surfaces", &format!("has no surface {surface:?}")))?;
+        let mut half = s.left.clone().unwrap_or_else(|| s.shape.clone());
+        for v in half.values_mut() {
+            *v = v.moved_to(parameter, left);
+        }
+        s.left = Some(half);
+        for name in left_masses {
+            let m = d
+                .mass
+                .iter_mut()
+                .find(|m| m.name == *name)
+                .ok_or_else(|| invalid("mass", &format!("has no mass {name:?}")))?;
+            m.position = m.position.clone().map(|v| v.moved_to(parameter, left));
+        }
+        d.validate()?;
+        Ok(d)
     }
 
     /// The control names of every surface, in order of first appearance.

@@ -528,92 +528,16 @@ impl VortexLattice {
     ) -> Result<(VlmSolution, Vec<Coefficients>, Vec<f64>)> {
         flow.validate()?;
         let normals = self.deflected_normals(flow)?;
-        let panels = &self.lattice.panels;
-        let reference = self.reference.point;
         let n = self.len();
         if motion.is_some_and(|m| m.len() != n) {
             return Err(PanelError::Motion("the motion is of another lattice"));
         }
-        // The air relative to a point moving with the surface at `velocity` (the onset flow's parts
-        // taken once: it is evaluated at every point of every leg).
-        let (freestream, rotation) = (flow.freestream(), flow.rotation());
-        let relative =
-            |point: &Vector3<f64>, velocity: Vector3<f64>| freestream - rotation.cross(&(point - reference)) - velocity;
-        let at = |f: fn(&SurfaceMotion, usize) -> Vector3<f64>, i: usize| motion.map_or(Vector3::zeros(), |m| f(m, i));
-        let k = 1 + variables.len();
-        // Rate of the onset flow at a point with respect to each variable.
-        // The variables' constant parts, computed once: the freestream's turn with α and β, and the
-        // body rotation of a unit stability-axis rate.
-        let freestream_rate = [
-            flow.airspeed * Frame::d_alpha_wind(flow.alpha, flow.beta),
-            flow.airspeed * Frame::d_beta_wind(flow.alpha, flow.beta),
-        ];
-        let unit_rotation: [Vector3<f64>; 3] =
-            std::array::from_fn(|axis| flip(stability_to_body(flow.alpha, Vector3::ith(axis, 1.0))));
-        let onset_rate = |variable: Variable, point: &Vector3<f64>| -> Vector3<f64> {
-            match variable {
-                Variable::Alpha => freestream_rate[0],
-                Variable::Beta => freestream_rate[1],
-                Variable::Rate(axis) => -unit_rotation[axis].cross(&(point - reference)),
-                Variable::Control(_) => Vector3::zeros(),
-            }
-        };
-        let rhs = Mat::from_fn(n, k, |j, c| {
-            let p = &panels[j].control_point;
-            let onset = relative(p, at(SurfaceMotion::control, j));
-            if c == 0 {
-                return -onset.dot(&normals[j]);
-            }
-            match variables[c - 1] {
-                Variable::Control(g) => self.lattice.controls[g]
-                    .panels
-                    .iter()
-                    .filter(|cp| cp.panel == j)
-                    .map(|cp| -onset.dot(&(cp.gain * cp.axis.normalize().cross(&normals[j]))))
-                    .sum(),
-                v => -onset_rate(v, p).dot(&normals[j]),
-            }
-        });
-        let gamma = self.solve_columns(rhs);
-        if (0..n).any(|i| (0..k).any(|c| !gamma[(i, c)].is_finite())) {
+        let onset = Onset::new(flow, self.reference.point);
+        let gamma = self.solve_columns(self.right_hand_sides(&onset, &normals, variables, motion));
+        if (0..n).any(|i| (0..=variables.len()).any(|c| !gamma[(i, c)].is_finite())) {
             return Err(PanelError::NonFinite("circulation"));
         }
-        // Near-field forces and moments of every horseshoe (its bound segment with the total
-        // velocity, its legs' parts on the surface with the onset flow only), and their rates.
-        let rho = flow.density;
-        let induced = self.induced_at_force_points(&gamma);
-        let loads: Vec<Vec<(Vector3<f64>, Vector3<f64>)>> = (0..n)
-            .map(|i| {
-                let p = &panels[i];
-                let (mid, l) = (p.force_point, p.bound[1] - p.bound[0]);
-                let v0 = relative(&mid, at(SurfaceMotion::force, i)) + induced[i][0];
-                let legs = if self.leg_forces { self.leg_pieces(i, motion) } else { Vec::new() };
-                let mut out = Vec::with_capacity(k);
-                for c in 0..k {
-                    let (mut f, mut m) = (Vector3::zeros(), Vector3::zeros());
-                    let mut add = |point: &Vector3<f64>, force: Vector3<f64>| {
-                        f += force;
-                        m += (point - reference).cross(&force);
-                    };
-                    if c == 0 {
-                        add(&mid, rho * gamma[(i, 0)] * v0.cross(&l));
-                        for (point, piece, velocity) in &legs {
-                            add(point, rho * gamma[(i, 0)] * relative(point, *velocity).cross(piece));
-                        }
-                    } else {
-                        let variable = variables[c - 1];
-                        let dv = onset_rate(variable, &mid) + induced[i][c];
-                        add(&mid, rho * (gamma[(i, c)] * v0.cross(&l) + gamma[(i, 0)] * dv.cross(&l)));
-                        for (point, piece, velocity) in &legs {
-                            let (v, dv) = (relative(point, *velocity), onset_rate(variable, point));
-                            add(point, rho * (gamma[(i, c)] * v.cross(piece) + gamma[(i, 0)] * dv.cross(piece)));
-                        }
-                    }
-                    out.push((f, m));
-                }
-                out
-            })
-            .collect();
+        let loads = self.horseshoe_loads(&onset, &gamma, variables, motion, flow.density);
         let sum = |c: usize, range: std::ops::Range<usize>| {
             range.fold((Vector3::zeros(), Vector3::zeros()), |(f, m), i| (f + loads[i][c].0, m + loads[i][c].1))
         };
@@ -630,37 +554,22 @@ impl VortexLattice {
             .enumerate()
             .map(|(c, &variable)| {
                 let (df, dm) = sum(c + 1, 0..n);
-                let mut d = base.coefficients(&df, &dm, q, &self.reference);
+                let d = base.coefficients(&df, &dm, q, &self.reference);
+                // The axes turn with α and β: the loads' own change of frame.
                 let turning = match variable {
                     Variable::Alpha => Some(Frame::d_alpha(flow.alpha, flow.beta)),
                     Variable::Beta => Some(Frame::d_beta(flow.alpha, flow.beta)),
                     _ => None,
                 };
-                if let Some(frame) = turning {
-                    d = d.plus(frame.coefficients(&force, &moment, q, &self.reference));
-                }
-                d
+                turning.map_or(d, |frame| d.plus(frame.coefficients(&force, &moment, q, &self.reference)))
             })
             .collect();
-        let column = |c: usize| -> Vec<f64> { (0..n).map(|i| gamma[(i, c)]).collect() };
-        let gamma0 = column(0);
+        let gamma0: Vec<f64> = (0..n).map(|i| gamma[(i, 0)]).collect();
         let forces: Vec<Vector3<f64>> = loads.iter().map(|l| l[0].0).collect();
         let strips = self.strip_loads(&forces, flow);
         let wakes = self.trefftz_strips(&gamma0);
         let trefftz = trefftz_plane(&wakes, flow, &self.reference, self.horseshoes.trefftz_core);
-        // The Trefftz drag's rate for each control: the drag is quadratic in the circulation.
-        let g0: Vec<f64> = wakes.iter().map(|w| w.circulation).collect();
-        let control_drag = variables
-            .iter()
-            .enumerate()
-            .filter(|(_, v)| matches!(v, Variable::Control(_)))
-            .map(|(c, _)| {
-                let dg: Vec<f64> = self.trefftz_strips(&column(c + 1)).iter().map(|w| w.circulation).collect();
-                let core = self.horseshoes.trefftz_core;
-                rho * (trefftz_drag(&wakes, &g0, &dg, core) + trefftz_drag(&wakes, &dg, &g0, core))
-                    / (q * self.reference.area)
-            })
-            .collect();
+        let control_drag = self.control_trefftz_drag(&wakes, &gamma, variables, flow);
         let finite = |c: &Coefficients| c.values().iter().all(|v| v.is_finite());
         if !finite(&total.coefficients) {
             return Err(PanelError::NonFinite("the loads"));
@@ -678,6 +587,105 @@ impl VortexLattice {
             span_efficiency: span_efficiency(&trefftz, aspect),
         };
         Ok((solution, derivatives, control_drag))
+    }
+
+    /// The tangency condition's right-hand sides: the onset flow through each control point
+    /// (column 0), and its rate with respect to each variable (a control's: the normal's turn).
+    fn right_hand_sides(
+        &self,
+        onset: &Onset,
+        normals: &[Vector3<f64>],
+        variables: &[Variable],
+        motion: Option<&SurfaceMotion>,
+    ) -> Mat<f64> {
+        let panels = &self.lattice.panels;
+        Mat::from_fn(self.len(), 1 + variables.len(), |j, c| {
+            let p = &panels[j].control_point;
+            let air = onset.relative(p, motion.map_or(Vector3::zeros(), |m| m.control(j)));
+            if c == 0 {
+                return -air.dot(&normals[j]);
+            }
+            match variables[c - 1] {
+                Variable::Control(g) => self.lattice.controls[g]
+                    .panels
+                    .iter()
+                    .filter(|cp| cp.panel == j)
+                    .map(|cp| -air.dot(&(cp.gain * cp.axis.normalize().cross(&normals[j]))))
+                    .sum(),
+                v => -onset.rate(v, p).dot(&normals[j]),
+            }
+        })
+    }
+
+    /// Near-field forces and moments of every horseshoe (its bound segment with the total
+    /// velocity, its legs' parts on the surface with the onset flow only), and their rates: for
+    /// each horseshoe, one (force, moment) per column of `gamma`.
+    fn horseshoe_loads(
+        &self,
+        onset: &Onset,
+        gamma: &Mat<f64>,
+        variables: &[Variable],
+        motion: Option<&SurfaceMotion>,
+        rho: f64,
+    ) -> Vec<Vec<(Vector3<f64>, Vector3<f64>)>> {
+        let reference = onset.reference;
+        let induced = self.induced_at_force_points(gamma);
+        (0..self.len())
+            .map(|i| {
+                let p = &self.lattice.panels[i];
+                let (mid, l) = (p.force_point, p.bound[1] - p.bound[0]);
+                let v0 = onset.relative(&mid, motion.map_or(Vector3::zeros(), |m| m.force(i))) + induced[i][0];
+                let legs = if self.leg_forces { self.leg_pieces(i, motion) } else { Vec::new() };
+                let mut out = Vec::with_capacity(1 + variables.len());
+                for c in 0..=variables.len() {
+                    let (mut f, mut m) = (Vector3::zeros(), Vector3::zeros());
+                    let mut add = |point: &Vector3<f64>, force: Vector3<f64>| {
+                        f += force;
+                        m += (point - reference).cross(&force);
+                    };
+                    if c == 0 {
+                        add(&mid, rho * gamma[(i, 0)] * v0.cross(&l));
+                        for (point, piece, velocity) in &legs {
+                            add(point, rho * gamma[(i, 0)] * onset.relative(point, *velocity).cross(piece));
+                        }
+                    } else {
+                        let variable = variables[c - 1];
+                        let dv = onset.rate(variable, &mid) + induced[i][c];
+                        add(&mid, rho * (gamma[(i, c)] * v0.cross(&l) + gamma[(i, 0)] * dv.cross(&l)));
+                        for (point, piece, velocity) in &legs {
+                            let (v, dv) = (onset.relative(point, *velocity), onset.rate(variable, point));
+                            add(point, rho * (gamma[(i, c)] * v.cross(piece) + gamma[(i, 0)] * dv.cross(piece)));
+                        }
+                    }
+                    out.push((f, m));
+                }
+                out
+            })
+            .collect()
+    }
+
+    /// The Trefftz drag's rate for each control variable: the drag is quadratic in the
+    /// circulation, so its rate is the cross terms of the base and the control's columns.
+    fn control_trefftz_drag(
+        &self,
+        wakes: &[TrefftzStrip],
+        gamma: &Mat<f64>,
+        variables: &[Variable],
+        flow: &FlowCondition,
+    ) -> Vec<f64> {
+        let g0: Vec<f64> = wakes.iter().map(|w| w.circulation).collect();
+        let core = self.horseshoes.trefftz_core;
+        let qs = flow.dynamic_pressure() * self.reference.area;
+        variables
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| matches!(v, Variable::Control(_)))
+            .map(|(c, _)| {
+                let column: Vec<f64> = (0..self.len()).map(|i| gamma[(i, c + 1)]).collect();
+                let dg: Vec<f64> = self.trefftz_strips(&column).iter().map(|w| w.circulation).collect();
+                flow.density * (trefftz_drag(wakes, &g0, &dg, core) + trefftz_drag(wakes, &dg, &g0, core)) / qs
+            })
+            .collect()
     }
 
     /// The parts of horseshoe `i`'s trailing legs that lie on the surface, from its bound segment to
@@ -925,6 +933,49 @@ type Velocities = Vec<Vector3<f64>>;
 /// How close a control point may come to a bound segment: 1e-9 reference chords.
 fn tolerance(reference: &Reference) -> f64 {
     1e-9 * reference.chord
+}
+
+/// The onset flow of a solve, its parts taken once (it is evaluated at every point of every leg):
+/// the freestream, the body's rotation about the reference point, and their constant rates with
+/// respect to α, β and the unit stability-axis rates.
+struct Onset {
+    freestream: Vector3<f64>,
+    rotation: Vector3<f64>,
+    reference: Vector3<f64>,
+    freestream_rate: [Vector3<f64>; 2],
+    unit_rotation: [Vector3<f64>; 3],
+}
+
+impl Onset {
+    fn new(flow: &FlowCondition, reference: Vector3<f64>) -> Self {
+        Self {
+            freestream: flow.freestream(),
+            rotation: flow.rotation(),
+            reference,
+            freestream_rate: [
+                flow.airspeed * Frame::d_alpha_wind(flow.alpha, flow.beta),
+                flow.airspeed * Frame::d_beta_wind(flow.alpha, flow.beta),
+            ],
+            unit_rotation: std::array::from_fn(|axis| flip(stability_to_body(flow.alpha, Vector3::ith(axis, 1.0)))),
+        }
+    }
+
+    /// The air relative to a point moving with the surface at `velocity`.
+    #[inline]
+    fn relative(&self, point: &Vector3<f64>, velocity: Vector3<f64>) -> Vector3<f64> {
+        self.freestream - self.rotation.cross(&(point - self.reference)) - velocity
+    }
+
+    /// The rate of the onset flow at a point with respect to a variable.
+    #[inline]
+    fn rate(&self, variable: Variable, point: &Vector3<f64>) -> Vector3<f64> {
+        match variable {
+            Variable::Alpha => self.freestream_rate[0],
+            Variable::Beta => self.freestream_rate[1],
+            Variable::Rate(axis) => -self.unit_rotation[axis].cross(&(point - self.reference)),
+            Variable::Control(_) => Vector3::zeros(),
+        }
+    }
 }
 
 /// A flow variable to differentiate with respect to.
