@@ -32,7 +32,7 @@
 
 mod common;
 
-use common::{line_plot, output_folder, Series};
+use common::{line_plot, output_folder, Claims, Series};
 use morph_dynamics::control::trim::{trim, Trim, TrimBounds, TrimTarget};
 use morph_dynamics::dynamics::aero::{AeroInput, AeroModel, TableAero};
 use morph_dynamics::dynamics::aircraft::{Aircraft, State};
@@ -105,8 +105,10 @@ fn main() -> Result<()> {
         })
         .collect();
     let results = results.into_iter().collect::<std::result::Result<Vec<_>, _>>()?;
+    let mut claims = Claims::default();
     for (kind, _, _) in kinds {
         let (mut wing_lift, mut altitude) = (Vec::new(), Vec::new());
+        let mut measured: Vec<Measured> = Vec::new();
         for case in results.iter().filter(|c| c.kind == kind) {
             let Case { duration, rows, flights, lags, k, .. } = case;
             let duration = *duration;
@@ -135,6 +137,13 @@ fn main() -> Result<()> {
                 loop_cl,
                 loop_cm
             );
+            measured.push(Measured {
+                lags: [lags.cl, lags.cl_motion, lags.cm],
+                departures: [lags.cl_departure, lags.cm_departure],
+                flight: [dh, dtheta],
+                lag_effect: [dh_lag, dtheta_lag],
+                coupled: coupled.then_some([dh_unsteady, dtheta_unsteady]),
+            });
             let coupled_note = if coupled {
                 format!("; the coupled unsteady lattice differs from the loop by {dh_unsteady:.3} m, {dtheta_unsteady:.3} deg")
             } else {
@@ -166,6 +175,7 @@ fn main() -> Result<()> {
                 dashed: true,
             });
         }
+        add_claims(&mut claims, kind, &measured);
         line_plot(
             &out.join(format!("wing_lift_{kind}.png")),
             &format!("{kind} morph: the unsteady wing's lift above the frozen shape's, static part removed"),
@@ -184,6 +194,7 @@ fn main() -> Result<()> {
         )?;
     }
     std::fs::write(out.join("transient_fit.csv"), &fit)?;
+    claims.write(&out)?;
     print!("{summary}");
     println!("wrote {} in {:.1} s", out.display(), clock.elapsed().as_secs_f64());
     Ok(())
@@ -306,6 +317,71 @@ fn write_rows(path: &Path, rows: &[Row]) -> Result<()> {
         csv.push('\n');
     }
     Ok(std::fs::write(path, csv)?)
+}
+
+/// One morph's numbers at one duration, for the claims.
+struct Measured {
+    /// τ of C_L, of which the surfaces' velocity, τ of C_m, s.
+    lags: [f64; 3],
+    /// The unsteady wing's departures (C_L, C_m), % of the change.
+    departures: [f64; 2],
+    /// The lattice in the loop's flight against the tables' (altitude m, pitch °).
+    flight: [f64; 2],
+    /// The lag's effect on the tables' flight (altitude m, pitch °).
+    lag_effect: [f64; 2],
+    /// The coupled unsteady flight against the lattice in the loop, where flown.
+    coupled: Option<[f64; 2]>,
+}
+
+/// Two significant digits, as the docs print shares and small lengths.
+fn two_digits(x: f64) -> String {
+    let decimals = if x.abs() > 0.0 { (1 - x.abs().log10().floor() as i32).max(0) as usize } else { 2 };
+    format!("{x:.decimals$}")
+}
+
+/// The range of a quantity over the durations, "a to b" (or one value where they agree).
+fn range(values: impl Iterator<Item = f64>, decimals: usize) -> String {
+    let v: Vec<f64> = values.collect();
+    let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| (l.min(*x), h.max(*x)));
+    let (lo, hi) = (format!("{lo:+.decimals$}"), format!("{hi:+.decimals$}"));
+    if lo == hi {
+        lo
+    } else {
+        format!("{lo} to {hi}")
+    }
+}
+
+/// The docs' rows of one morph: its lags over every duration, its departures at 2, 9 and 36 s,
+/// and the flights' differences.
+fn add_claims(claims: &mut Claims, kind: &str, m: &[Measured]) {
+    let lag = |k: usize, decimals| range(m.iter().map(|x| x.lags[k]), decimals);
+    claims.add(&format!("{kind}: τ of C_L, s"), lag(0, 4));
+    claims.add(&format!("{kind}: of which the surfaces' velocity, s"), lag(1, 4));
+    claims.add(&format!("{kind}: τ of C_m, s"), lag(2, 3));
+    let at = |k: usize| [0, 2, 4].map(|i| two_digits(m[i].departures[k])).join(", ");
+    claims.add(&format!("{kind}: C_L departure at T = 2, 9, 36 s"), format!("{} %", at(0)));
+    claims.add(&format!("{kind}: C_m departure at T = 2, 9, 36 s"), format!("{} %", at(1)));
+    let most = |f: fn(&Measured) -> f64| m.iter().map(f).fold(0.0, f64::max);
+    claims.add(
+        &format!("{kind}: the lag's effect on the tables' flight, at most"),
+        format!("{} m and {}°", two_digits(most(|x| x.lag_effect[0])), two_digits(most(|x| x.lag_effect[1]))),
+    );
+    claims.add(
+        &format!("{kind}: lattice in the loop against tables in flight, at most"),
+        format!("{} m and {}°", two_digits(most(|x| x.flight[0])), two_digits(most(|x| x.flight[1]))),
+    );
+    let coupled: Vec<[f64; 2]> = m.iter().filter_map(|x| x.coupled).collect();
+    if !coupled.is_empty() {
+        let span = |k: usize| {
+            let (lo, hi) = coupled.iter().fold((f64::INFINITY, 0.0f64), |(l, h), c| (l.min(c[k]), h.max(c[k])));
+            let (lo, hi) = (two_digits(lo), two_digits(hi));
+            if lo == hi { lo } else { format!("{lo}–{hi}") }
+        };
+        claims.add(
+            &format!("{kind}: coupled unsteady flight against the lattice in the loop (2 s and 4 s morphs)"),
+            format!("{} m and {}°", span(0), span(1)),
+        );
+    }
 }
 
 /// The first-order lags that fit the unsteady (and the moving quasi-steady) wing against the

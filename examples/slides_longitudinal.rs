@@ -9,7 +9,7 @@
 
 mod common;
 
-use common::{line_plot, output_folder, Series};
+use common::{line_plot, output_folder, Claims, Series};
 use morph_dynamics::dynamics::aero::{Controls, TableAero};
 use morph_dynamics::dynamics::aircraft::Propulsion;
 use morph_dynamics::dynamics::atmosphere::isa;
@@ -64,6 +64,7 @@ fn main() -> Result<()> {
     let rho = isa(ALTITUDE)?.density;
     println!("{:>9} {:>9} {:>8} {:>8} {:>9} {:>9}", "section", "α_trim°", "CL", "Cm0", "Cmα", "V_trim");
     let mut cambered = None;
+    let mut claims = Claims::default();
     for section in ["0012", "2412"] {
         let (model, reference) = aircraft(section)?;
         let (s, d) = model.derivatives(&FlowCondition::new(20.0, 0.0))?;
@@ -80,6 +81,7 @@ fn main() -> Result<()> {
             alpha_trim.to_degrees(),
             d.alpha.pitch
         );
+        claims.add(&format!("panel method, NACA {section} wing and tail: trimmed C_L"), format!("{cl_trim:.4}"));
         if section == "2412" {
             cambered = Some((s, d, reference, alpha_trim, speed));
         }
@@ -171,6 +173,8 @@ fn main() -> Result<()> {
     }
     let difference = series[0].points.iter().zip(&series[1].points).map(|(a, b)| (a.1 - b.1).abs()).fold(0.0, f64::max);
     println!("largest pitch-rate difference made by the time-varying inertia: {difference:.4} deg/s");
+    claims.add("largest pitch-rate change by the sliding masses' −İ_yy q", format!("{difference:.3} °/s"));
+    claims.write(&out)?;
     line_plot(
         &out.join("pitch_rate.png"),
         "Pitch rate through a longitudinal shape change (t = 2–5 s)",

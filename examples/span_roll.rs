@@ -19,7 +19,7 @@
 
 mod common;
 
-use common::{line_plot, output_folder, Series};
+use common::{line_plot, output_folder, Claims, Series};
 use morph_dynamics::control::trim::{trim, TrimBounds, TrimTarget};
 use morph_dynamics::dynamics::aero::{Controls, TableAero};
 use morph_dynamics::dynamics::builtin;
@@ -176,6 +176,18 @@ fn main() -> Result<()> {
         aileron_model.time_constant(),
         aileron_model.steady_rate()
     );
+    let mut claims = Claims::default();
+    claims.add("roll control power of one tip, L_δy", format!("{l_dy:.1} N·m/m"));
+    claims.add("roll damping, L_p", format!("{l_p:.3} N·m·s"));
+    claims.add("span-rate damping n0, full extension in 0.5 s", format!("{:.3} N·m·s", span_rate_damping(section, y0, dy, rate)));
+    claims.add(
+        "time constant, span morphing and ailerons",
+        format!("{:.4} s and {:.4} s", span_model.time_constant(), aileron_model.time_constant()),
+    );
+    claims.add(
+        "steady roll rate, span morphing and ailerons",
+        format!("{:.3} rad/s and {:.3} rad/s", span_model.steady_rate(), aileron_model.steady_rate()),
+    );
 
     // The span model with δy(t) and n0(t) varying through the extension, beside both closed forms.
     let schedule = Schedule::ramp(0.0, dy, 0.0, duration)?;
@@ -211,7 +223,8 @@ fn main() -> Result<()> {
         ],
         false,
     )?;
-    six_dof(&out, &mav, duration)?;
+    six_dof(&out, &mav, duration, &mut claims)?;
+    claims.write(&out)?;
     println!("files in {}", out.display());
     Ok(())
 }
@@ -221,7 +234,7 @@ fn main() -> Result<()> {
 /// the vortex-lattice database of the asymmetric aircraft: the lateral derivatives, the ailerons'
 /// rolling and yawing moments, and the loads of each asymmetric shape from the lattice of that
 /// shape, whole.
-fn six_dof(out: &std::path::Path, mav: &Mav, duration: f64) -> Result<()> {
+fn six_dof(out: &std::path::Path, mav: &Mav, duration: f64, claims: &mut Claims) -> Result<()> {
     let file = mav.asymmetric()?;
     // Sweep held at 0 (its axis spans the file's range), each tip over 0, ½ and 1.
     let axes = file.parameters.iter().map(|p| {
@@ -261,11 +274,12 @@ fn six_dof(out: &std::path::Path, mav: &Mav, duration: f64) -> Result<()> {
          ({:.3} N m/m on the baseline reference)",
         extended * q * area * span / mav.extension
     );
-    println!(
-        "roll damping L_p: {:.4} N m s at the baseline, {:.4} N m s with the right tip extended",
-        damping(baseline)?,
-        damping(MorphState::from([0.0, 1.0, 0.0]))?
-    );
+    let (damped, more_damped) = (damping(baseline)?, damping(MorphState::from([0.0, 1.0, 0.0]))?);
+    println!("roll damping L_p: {damped:.4} N m s at the baseline, {more_damped:.4} N m s with the right tip extended");
+    claims.add("6-DOF: C_l of the right tip extended, at the trim's α", format!("{extended:.4}"));
+    claims.add("6-DOF: the same per metre on the baseline reference", format!("{:.1} N·m/m", extended * q * area * span / mav.extension));
+    claims.add("6-DOF: aileron of the same moment", format!("{:.1}°", aileron.to_degrees()));
+    claims.add("6-DOF: roll damping L_p, baseline and right tip extended", format!("{damped:.2} and {more_damped:.2} N·m·s"));
     let ramp = Schedule::ramp(0.0, aileron, 0.0, duration)?;
     let span_run =
         rk4(|t, x| morphing_aircraft.derivative(t, x, &trimmed.controls), 0.0, trimmed.state, 1.5, 1e-3, 10)?;
@@ -301,6 +315,10 @@ fn six_dof(out: &std::path::Path, mav: &Mav, duration: f64) -> Result<()> {
         false,
     )?;
     let last = |x: &[morph_dynamics::dynamics::aircraft::State]| x.last().map_or(0.0, |s| s[6]);
+    claims.add(
+        "6-DOF: bank after 1.5 s, extending tip and ailerons",
+        format!("{:.0}° and {:.0}°", last(&span_run.states).to_degrees(), last(&aileron_run.states).to_degrees()),
+    );
     println!(
         "full 6-DOF, 1.5 s: bank {:.2}° by the extending tip, {:.2}° by ailerons of {:.2}°",
         last(&span_run.states).to_degrees(),

@@ -20,7 +20,7 @@
 
 mod common;
 
-use common::{line_plot, output_folder, time_coloured_plot, Series, TimedSeries};
+use common::{line_plot, output_folder, time_coloured_plot, Claims, Series, TimedSeries};
 use morph_dynamics::control::frozen::{
     along_trajectory, modes_of_sequence, prediction_errors, rate_ratio, FrozenModes,
 };
@@ -202,6 +202,7 @@ fn main() -> Result<()> {
     }
 
     // 4. The altitude-hold SAS, after versus during a 9 s morph, and fixed against scheduled.
+    let mut claims = Claims::default();
     write_gain_grid(&out, &file, &table, &scheduled_sas(&file, &table, MORPH_START)?)?;
     for (kind, sweep_to, span_to) in &kinds[..2] {
         let morphing = thesis_morph(*sweep_to, *span_to, MORPH_START, 9.0)?;
@@ -218,6 +219,7 @@ fn main() -> Result<()> {
             let h = history.channel("h_m").unwrap_or_default();
             let excursion = h.iter().map(|x| (x - CRUISE.altitude).abs()).fold(0.0, f64::max);
             let _ = writeln!(summary, "  SAS {kind} {when:>6}: largest altitude excursion {excursion:.2} m");
+            claims.add(&format!("altitude hold, 9 s {kind} morph, engaged {when} it: largest excursion"), format!("{excursion:.2} m"));
             runs.push((when, history));
         }
         // The same morph with the gain scheduled over the morph grid, against the fixed gain,
@@ -249,6 +251,10 @@ fn main() -> Result<()> {
             let h = history.channel("h_m").unwrap_or_default();
             let excursion = h.iter().map(|x| (x - CRUISE.altitude).abs()).fold(0.0, f64::max);
             let _ = writeln!(summary, "  SAS {kind} {design:>9} gain, engaged at the morph's start: largest altitude excursion {excursion:.2} m");
+            claims.add(
+                &format!("altitude hold, 9 s {kind} morph, {design} gain from its start: largest excursion"),
+                format!("{excursion:.2} m"),
+            );
             compared.push((design, history));
         }
         let series: Vec<Series> = compared
@@ -280,6 +286,8 @@ fn main() -> Result<()> {
             false,
         )?;
     }
+
+    claims.write(&out)?;
 
     // 5. The lateral hold (yaw damper and roll-attitude hold, LQR) at the four corners, and fixed
     // against scheduled through a span morph.

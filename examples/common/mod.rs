@@ -1,5 +1,6 @@
 //! Helpers shared by the examples: the output folder, the JSON command-line convention, progress
-//! bars, the sphere's closed form, and line plots written as PNG.
+//! bars, the numbers the docs state (`claims.md`), the sphere's closed form, and line plots written
+//! as PNG.
 
 #![allow(dead_code)]
 
@@ -19,6 +20,30 @@ pub fn output_folder(example: &str) -> std::io::Result<PathBuf> {
         .map_or_else(|| PathBuf::from("target").join(example), PathBuf::from);
     std::fs::create_dir_all(&out)?;
     Ok(out)
+}
+
+/// The numbers a study's docs state, as the rows of a Markdown table `| claim | value |` written to
+/// `claims.md` in its output folder: CI requires every row to stand in `docs/validation.md`
+/// (`.ci/check_rows.py`), so a number that moves fails it until the docs say the new one.
+#[derive(Debug, Default)]
+pub struct Claims {
+    rows: Vec<(String, String)>,
+}
+
+impl Claims {
+    /// A claim and its value as the docs print it.
+    pub fn add(&mut self, claim: &str, value: String) {
+        self.rows.push((claim.to_string(), value));
+    }
+
+    /// Writes `claims.md` into `out`.
+    pub fn write(&self, out: &Path) -> std::io::Result<()> {
+        let mut text = String::from("| claim | value |\n|---|---|\n");
+        for (claim, value) in &self.rows {
+            text.push_str(&format!("| {claim} | {value} |\n"));
+        }
+        std::fs::write(out.join("claims.md"), text)
+    }
 }
 
 /// Prints the JSON a command-line example made, or its error on stderr with exit code 2.
