@@ -375,7 +375,11 @@ fn add_claims(claims: &mut Claims, kind: &str, m: &[Measured]) {
         let span = |k: usize| {
             let (lo, hi) = coupled.iter().fold((f64::INFINITY, 0.0f64), |(l, h), c| (l.min(c[k]), h.max(c[k])));
             let (lo, hi) = (two_digits(lo), two_digits(hi));
-            if lo == hi { lo } else { format!("{lo}–{hi}") }
+            if lo == hi {
+                lo
+            } else {
+                format!("{lo}–{hi}")
+            }
         };
         claims.add(
             &format!("{kind}: coupled unsteady flight against the lattice in the loop (2 s and 4 s morphs)"),

@@ -179,7 +179,10 @@ fn main() -> Result<()> {
     let mut claims = Claims::default();
     claims.add("roll control power of one tip, L_δy", format!("{l_dy:.1} N·m/m"));
     claims.add("roll damping, L_p", format!("{l_p:.3} N·m·s"));
-    claims.add("span-rate damping n0, full extension in 0.5 s", format!("{:.3} N·m·s", span_rate_damping(section, y0, dy, rate)));
+    claims.add(
+        "span-rate damping n0, full extension in 0.5 s",
+        format!("{:.3} N·m·s", span_rate_damping(section, y0, dy, rate)),
+    );
     claims.add(
         "time constant, span morphing and ailerons",
         format!("{:.4} s and {:.4} s", span_model.time_constant(), aileron_model.time_constant()),
@@ -277,9 +280,15 @@ fn six_dof(out: &std::path::Path, mav: &Mav, duration: f64, claims: &mut Claims)
     let (damped, more_damped) = (damping(baseline)?, damping(MorphState::from([0.0, 1.0, 0.0]))?);
     println!("roll damping L_p: {damped:.4} N m s at the baseline, {more_damped:.4} N m s with the right tip extended");
     claims.add("6-DOF: C_l of the right tip extended, at the trim's α", format!("{extended:.4}"));
-    claims.add("6-DOF: the same per metre on the baseline reference", format!("{:.1} N·m/m", extended * q * area * span / mav.extension));
+    claims.add(
+        "6-DOF: the same per metre on the baseline reference",
+        format!("{:.1} N·m/m", extended * q * area * span / mav.extension),
+    );
     claims.add("6-DOF: aileron of the same moment", format!("{:.1}°", aileron.to_degrees()));
-    claims.add("6-DOF: roll damping L_p, baseline and right tip extended", format!("{damped:.2} and {more_damped:.2} N·m·s"));
+    claims.add(
+        "6-DOF: roll damping L_p, baseline and right tip extended",
+        format!("{damped:.2} and {more_damped:.2} N·m·s"),
+    );
     let ramp = Schedule::ramp(0.0, aileron, 0.0, duration)?;
     let span_run =
         rk4(|t, x| morphing_aircraft.derivative(t, x, &trimmed.controls), 0.0, trimmed.state, 1.5, 1e-3, 10)?;

@@ -219,7 +219,10 @@ fn main() -> Result<()> {
             let h = history.channel("h_m").unwrap_or_default();
             let excursion = h.iter().map(|x| (x - CRUISE.altitude).abs()).fold(0.0, f64::max);
             let _ = writeln!(summary, "  SAS {kind} {when:>6}: largest altitude excursion {excursion:.2} m");
-            claims.add(&format!("altitude hold, 9 s {kind} morph, engaged {when} it: largest excursion"), format!("{excursion:.2} m"));
+            claims.add(
+                &format!("altitude hold, 9 s {kind} morph, engaged {when} it: largest excursion"),
+                format!("{excursion:.2} m"),
+            );
             runs.push((when, history));
         }
         // The same morph with the gain scheduled over the morph grid, against the fixed gain,
