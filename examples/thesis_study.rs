@@ -196,6 +196,7 @@ fn main() -> Result<()> {
         frozen_time * 1e3
     );
     std::fs::write(out.join("ltv_check.csv"), &ltv_csv)?;
+    write_ltv_table(&out, &ltv_csv)?;
     summary.push_str("frozen-time against LTV prediction of a perturbation (morph, duration, ‖Ȧ‖/|λ|min², errors):\n");
     for line in ltv_csv.lines().skip(1) {
         let _ = writeln!(summary, "  {line}");
@@ -445,6 +446,28 @@ fn perturbation_check(
     let end = run.times.iter().position(|&t| t >= MORPH_START + duration + 20.0).unwrap_or(run.times.len() - 1);
     let (times, states) = (&run.times[start..=end], &run.states[start..=end]);
     Ok(prediction_errors(aircraft, times, states, &a[start..=end], controls, 0.1, STEP, 10)?)
+}
+
+/// `ltv_check.md`: the LTV check as the docs' table (CI requires its rows in docs/validation.md).
+fn write_ltv_table(out: &Path, csv: &str) -> Result<()> {
+    let mut md = String::from(
+        "| morph | duration | max ‖Ȧ‖/\\|λ\\|²min | frozen-time error | LTV error |\n|---|---|---|---|---|\n",
+    );
+    for line in csv.lines().skip(1) {
+        let cells: Vec<&str> = line.split(',').collect();
+        let number = |k: usize| cells.get(k).and_then(|c| c.parse::<f64>().ok()).unwrap_or(f64::NAN);
+        let _ = writeln!(
+            md,
+            "| {} | {} s | {:.1} | {:.1} % | {:.2} % |",
+            cells[0],
+            cells.get(1).unwrap_or(&""),
+            number(2),
+            100.0 * number(3),
+            100.0 * number(4)
+        );
+    }
+    std::fs::write(out.join("ltv_check.md"), md)?;
+    Ok(())
 }
 
 /// `frozen_modes_<kind>_T<duration>.csv`: the tracked frozen-time modes along a run.

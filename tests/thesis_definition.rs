@@ -1,7 +1,8 @@
-//! The thesis MAV as an aircraft file (`crates/geometry/data/thesis_mav.json`, the default
-//! aircraft `AircraftDefinition::thesis_mav()`) against the built-in model it replaced: the same
-//! moving masses (to 1e-12), and the database, trims and longitudinal modes (to 1e-9), as recorded
-//! from that model in `tests/data/thesis_regression.csv`.
+//! Regression checks: the thesis MAV as an aircraft file (`crates/geometry/data/thesis_mav.json`,
+//! the default aircraft `AircraftDefinition::thesis_mav()`) against the built-in model it replaced:
+//! the same moving masses (to 1e-12), and the database, trims and longitudinal modes (to 1e-9), as
+//! recorded from this code's earlier model in `tests/data/thesis_regression.csv` (numbers of this
+//! code, not an independent reference).
 
 use morph_dynamics::control::longitudinal::linearize_longitudinal;
 use morph_dynamics::control::modes::modes;
