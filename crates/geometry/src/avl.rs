@@ -456,6 +456,15 @@ SURFACE\nFin\n4 1.0\nSECTION\n3 0 0 0.5 0 3 1.0\nSECTION\n3.2 0 0.8 0.4 0 \n";
             }
             other => panic!("{other:?}"),
         }
+        // A section at its neighbour's spanwise station (zero-width strips, a non-finite Trefftz
+        // plane) is refused on its own line.
+        let same = PLANE.replace("SECTION\n0 2 0 1 0", "SECTION\n0.5 0 0 1 0");
+        match AvlGeometry::parse(&same, None) {
+            Err(GeometryError::Avl { line: 22, message }) => {
+                assert!(message.contains("same spanwise station"), "{message}")
+            }
+            other => panic!("{other:?}"),
+        }
         // The same sections in order are a wing.
         let ordered = text.replace("SECTION\n0 2 0 1 0", "SECTION\n0 0.5 0 1 0");
         assert!(AvlGeometry::parse(&ordered, None).is_ok());

@@ -143,6 +143,10 @@ fn bad_input_is_refused() {
     let mut w = UnsteadyLattice::new(motion(), reference(3.0), UvlmOptions::new(1.0)).unwrap();
     assert!(w.run_for(f64::INFINITY).is_err());
     assert!(RigidMotion::new(vec![], 0.0, Vector3::zeros(), Vector3::zeros()).is_err());
+    // A pitch amplitude of a quarter turn or more is no harmonic pitch of a wing.
+    assert!(motion().with_pitch(1e300_f64.to_radians(), 1.0).is_err());
+    assert!(motion().with_pitch(std::f64::consts::FRAC_PI_2, 1.0).is_err());
+    assert!(motion().with_pitch(0.5, 1.0).is_ok());
 }
 
 #[test]

@@ -239,6 +239,19 @@ fn derivatives_equal_finite_differences() {
     }
 }
 
+/// Edge-on to the flow (α = 90°) a flat wing's lift does not respond to α: the neutral point and
+/// the static margin are undefined (NaN), not a ratio of noise.
+#[test]
+fn the_neutral_point_is_undefined_where_the_lift_slope_vanishes() {
+    let (surface, reference) = flat_wing(5.0, 0.0, 4, 8, Spacing::Cosine);
+    let m = model(&[surface], reference);
+    let (_, d) = m.derivatives(&FlowCondition::new(10.0, std::f64::consts::FRAC_PI_2)).unwrap();
+    assert!(d.alpha.lift.abs() < morph_panel::loads::MIN_LIFT_SLOPE, "{}", d.alpha.lift);
+    assert!(d.neutral_point.is_nan() && d.static_margin.is_nan());
+    let (_, d) = m.derivatives(&FlowCondition::new(10.0, 0.05)).unwrap();
+    assert!(d.neutral_point.is_finite());
+}
+
 #[test]
 fn derivatives_have_the_expected_signs() {
     let m = thesis_aircraft(0.0, 0.0);
