@@ -110,6 +110,14 @@ fn arguments() -> Result<Arguments, String> {
 fn run() -> Result<String, String> {
     let args = arguments()?;
     let geometry = AvlGeometry::read(&args.file).map_err(|e| format!("{}: {e}", args.file.display()))?;
+    warn_of_the_file(&args.file, &geometry);
+    if geometry.surfaces.is_empty() {
+        return Err(format!(
+            "{}: the file has no lifting surface, only bodies ({}), which this solver does not model",
+            args.file.display(),
+            geometry.bodies.join(", ")
+        ));
+    }
     let start = Instant::now();
     let flow = FlowCondition { beta: args.beta, ..FlowCondition::new(1.0, args.alpha) };
     if args.panel {
@@ -245,6 +253,40 @@ fn derivative_fields(d: &StabilityDerivatives) -> Vec<(String, f64)> {
         }
     }
     fields
+}
+
+/// The reader's warnings on stderr, and what the file asks for that this solver does not model
+/// yet, so that its numbers differ from AVL's for that reason.
+fn warn_of_the_file(file: &std::path::Path, geometry: &AvlGeometry) {
+    let name = file.display();
+    for w in &geometry.warnings {
+        eprintln!("avl_case: warning: {name}: {w}");
+    }
+    let mut left_out: Vec<String> = geometry.bodies.iter().map(|b| format!("BODY {b:?}")).collect();
+    for (surface, options) in geometry.surfaces.iter().zip(&geometry.surface_options) {
+        let s = &surface.wing.name;
+        if !options.load {
+            left_out.push(format!("NOLOAD on {s:?}"));
+        }
+        if !options.freestream_angles {
+            left_out.push(format!("NOALBE on {s:?}"));
+        }
+        if options.claf.iter().any(|c| (c - 1.0).abs() > 1e-12) {
+            left_out.push(format!("CLAF on {s:?}"));
+        }
+        if options.cdcl.iter().any(Option::is_some) {
+            left_out.push(format!("CDCL on {s:?}"));
+        }
+    }
+    if geometry.mach != 0.0 {
+        left_out.push(format!("Mach {}", geometry.mach));
+    }
+    if !left_out.is_empty() {
+        eprintln!(
+            "avl_case: warning: {name}: not modelled here, so these numbers differ from AVL's: {}",
+            left_out.join(", ")
+        );
+    }
 }
 
 /// The resolution warnings on stderr, naming each surface.

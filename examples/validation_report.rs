@@ -271,7 +271,8 @@ fn main() -> Result<()> {
         if worst < 1e-12 { "< 1e-12".into() } else { format!("{worst:.1e}") },
         "—".into(),
     );
-    avl_tables()
+    avl_tables()?;
+    avl_samples()
 }
 
 /// The vortex lattice beside AVL 3.32's own prints of the public files in
@@ -302,5 +303,54 @@ fn avl_tables() -> Result<()> {
             println!("| {name} | {reference} | {value:.6} | {difference} |");
         }
     }
+    Ok(())
+}
+
+/// AVL's 30 sample files: per file, the quantities AVL prints at α = 3°, β = 2° and α = 6°,
+/// β = −4° that the lattice gives within 1 % (0.002 below 0.2), and what the file asks for that
+/// is not modelled here (`crates/panel/tests/avl_samples.rs` holds the same counts).
+fn avl_samples() -> Result<()> {
+    let folder = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("crates/panel/tests/data/avl_samples");
+    let mut names: Vec<String> = std::fs::read_dir(&folder)?
+        .filter_map(|e| e.ok()?.file_name().to_str()?.strip_suffix(".avl").map(str::to_string))
+        .collect();
+    names.sort();
+    println!("\n| sample file | within 1 % or 0.002 | compared | not modelled here |\n|---|---|---|---|");
+    let (mut within, mut compared) = (0, 0);
+    for name in names {
+        let geometry = AvlGeometry::read(&folder.join(format!("{name}.avl")))?;
+        let mut missing: Vec<String> = geometry.bodies.iter().map(|_| "BODY".to_string()).collect();
+        for o in &geometry.surface_options {
+            for (flag, what) in [(!o.load, "NOLOAD"), (!o.freestream_angles, "NOALBE")] {
+                if flag {
+                    missing.push(what.into());
+                }
+            }
+            if o.claf.iter().any(|c| (c - 1.0).abs() > 1e-12) {
+                missing.push("CLAF".into());
+            }
+            if o.cdcl.iter().any(Option::is_some) {
+                missing.push("CDCL".into());
+            }
+        }
+        missing.dedup();
+        if geometry.y_symmetric {
+            missing.push("(IYsym = 1: longitudinal only)".into());
+        }
+        if geometry.surfaces.is_empty() {
+            println!("| {name} | — | — | a body alone |");
+            continue;
+        }
+        let mut a = morph_dynamics::panel::Agreement::default();
+        for (alpha, beta) in [(3.0f64, 2.0f64), (6.0, -4.0)] {
+            let print = std::fs::read_to_string(folder.join(format!("{name}_alpha{alpha}_beta{beta}.txt")))?;
+            a.add(morph_dynamics::panel::against_avl_print(&geometry, &print, alpha.to_radians(), beta.to_radians())?);
+        }
+        within += a.within;
+        compared += a.compared;
+        let missing = if missing.is_empty() { "—".to_string() } else { missing.join(", ") };
+        println!("| {name} | {} | {} | {missing} |", a.within, a.compared);
+    }
+    println!("| all | {within} ({:.1} %) | {compared} | |", 100.0 * within as f64 / compared as f64);
     Ok(())
 }

@@ -1,13 +1,18 @@
-//! Reading AVL geometry files (`.avl`).
+//! Reading AVL geometry files (`.avl`) as AVL's own reader (`ainput.f`) reads them.
 //!
 //! The header (title; Mach; `IYsym IZsym Zsym`; `Sref Cref Bref`; `Xref Yref Zref`; optional `CDp`)
 //! is followed by `SURFACE` blocks with `Nchord Cspace [Nspan Sspace]` and the keywords
-//! `COMPONENT`/`INDEX`, `YDUPLICATE`, `SCALE`, `TRANSLATE`, `ANGLE`, `NOWAKE`, and `SECTION`s with
-//! `Xle Yle Zle Chord Ainc [Nspan Sspace]`, `NACA`, `AFILE`, `AIRFOIL` and `CONTROL`. Keywords are
-//! recognised by their first four letters, as AVL does; text after `#` or `!` is a comment.
-//! `BODY` blocks are skipped (this crate models lifting surfaces only); `NOALBE`, `NOLOAD`,
-//! `CLAF`, `CDCL` and `DESIGN` are accepted and ignored. Angles in the file are degrees and are
-//! converted to radians here; lengths keep the file's unit.
+//! `COMPONENT`/`INDEX`, `YDUPLICATE`, `SCALE`, `TRANSLATE`, `ANGLE`, `NOWAKE`, `NOALBE`, `NOLOAD`,
+//! and `SECTION`s with `Xle Yle Zle Chord Ainc [Nspan Sspace]`, `NACA`, `AFILE` (a quoted name
+//! too), `AIRFOIL`, `CONTROL` (missing fields at AVL's defaults), `DESIGN`, `CLAF` and `CDCL`.
+//! Keywords are recognised by their first four letters. As in AVL: a line starting with `!` or
+//! `#` is a comment and `!` ends a line; numbers are separated by blanks or commas, and a line read
+//! for a fixed count of numbers may carry words after them (`0.0   Mach`); a keyword AVL does not
+//! know, or one out of place, is skipped with a warning ([`AvlGeometry::warnings`]); `CLAF` outside
+//! (0, 2) is set to 1 with a warning. `BODY` blocks are read past and named
+//! ([`AvlGeometry::bodies`]); `NOALBE`, `NOLOAD`, `CLAF`, `CDCL` and `DESIGN` are kept
+//! ([`AvlSurfaceOptions`]) for the solvers. Angles in the file are degrees and are converted to
+//! radians here; lengths keep the file's unit.
 
 use crate::airfoil::{Airfoil, CoordinateAirfoil};
 use crate::error::{GeometryError, Result};
@@ -30,8 +35,60 @@ pub struct AvlGeometry {
     pub reference: Reference,
     /// Profile drag coefficient added to the whole configuration.
     pub cdp: f64,
+    /// `IYsym = 1`: the file gives one half of a configuration symmetric about y = 0 (its surfaces
+    /// are imaged here; AVL solves the half, so its lateral results are zero).
+    pub y_symmetric: bool,
     /// The lifting surfaces, mirrored where the file duplicates them.
     pub surfaces: Vec<LiftingSurface>,
+    /// What the file says of each surface beyond its geometry, in the order of `surfaces`.
+    pub surface_options: Vec<AvlSurfaceOptions>,
+    /// The names of the file's `BODY` blocks (read past: no body model here).
+    pub bodies: Vec<String>,
+    /// Lines AVL would also skip or correct, with why (an unknown keyword, a misplaced one, a
+    /// `CLAF` outside (0, 2)): the reader returns them, a program prints them.
+    pub warnings: Vec<AvlWarning>,
+}
+
+/// A surface's settings from an AVL file beyond its shape.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AvlSurfaceOptions {
+    /// `NOLOAD` clears it: the surface's forces stay out of the totals.
+    pub load: bool,
+    /// `NOALBE` clears it: the surface does not see the freestream's α, β and the body rates.
+    pub freestream_angles: bool,
+    /// Each section's lift-slope factor (`CLAF`, 1 by default).
+    pub claf: Vec<f64>,
+    /// Each section's typed polar (`CDCL`: CL, CD at negative stall, minimum drag and positive
+    /// stall), where given.
+    pub cdcl: Vec<Option<[f64; 6]>>,
+    /// Each section's design variables (`DESIGN`: name and gain); at their default (zero) they
+    /// change nothing.
+    pub designs: Vec<Vec<(String, f64)>>,
+}
+
+impl AvlSurfaceOptions {
+    /// Whether every setting is AVL's default (nothing beyond the shape changes AVL's answer).
+    pub fn is_default(&self) -> bool {
+        self.load
+            && self.freestream_angles
+            && self.claf.iter().all(|c| (c - 1.0).abs() < 1e-12)
+            && self.cdcl.iter().all(Option::is_none)
+    }
+}
+
+/// A line of an AVL file that was skipped or corrected, as AVL does, with the reason.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct AvlWarning {
+    /// The 1-based line.
+    pub line: usize,
+    /// What was done and why.
+    pub message: String,
+}
+
+impl std::fmt::Display for AvlWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "line {}: {}", self.line, self.message)
+    }
 }
 
 impl AvlGeometry {
@@ -49,7 +106,7 @@ impl AvlGeometry {
 
     /// Parses the text of a file; `AFILE` paths are taken relative to `folder` when given.
     pub fn parse(text: &str, folder: Option<&Path>) -> Result<Self> {
-        Parser { lines: logical_lines(text), at: 0, folder }.geometry()
+        Parser { lines: logical_lines(text), at: 0, folder, warnings: Vec::new() }.geometry()
     }
 }
 
@@ -74,13 +131,14 @@ pub fn read_avl_print(text: &str) -> (Vec<(String, f64)>, Vec<String>) {
     (values, controls)
 }
 
-/// Non-blank lines with comments removed, with their 1-based line numbers.
+/// The lines AVL reads, with their 1-based numbers: as AVL's `RDLINE`, a line whose first character
+/// is `!` or `#` is a comment, a blank line is skipped, and a `!` ends a line.
 fn logical_lines(text: &str) -> Vec<(usize, String)> {
     text.lines()
         .enumerate()
+        .filter(|(_, line)| !line.starts_with(['!', '#']))
         .filter_map(|(i, line)| {
-            let cut = line.find(['#', '!']).unwrap_or(line.len());
-            let kept = line[..cut].trim();
+            let kept = line[..line.find('!').unwrap_or(line.len())].trim();
             (!kept.is_empty()).then(|| (i + 1, kept.to_string()))
         })
         .collect()
@@ -103,6 +161,7 @@ struct Parser<'a> {
     lines: Vec<(usize, String)>,
     at: usize,
     folder: Option<&'a Path>,
+    warnings: Vec<AvlWarning>,
 }
 
 /// A surface as read, before its sections become a wing.
@@ -121,6 +180,7 @@ struct SurfaceBlock {
     sections: Vec<(Section, Option<(usize, Spacing)>)>,
     /// The line of each section.
     section_lines: Vec<usize>,
+    options: AvlSurfaceOptions,
 }
 
 impl Parser<'_> {
@@ -135,16 +195,28 @@ impl Parser<'_> {
         Ok(line)
     }
 
-    fn numbers(&mut self, what: &str, min: usize) -> Result<(usize, Vec<f64>)> {
+    /// The next line's first `n` numbers, as Fortran's list-directed read takes them (AVL's
+    /// `READ (LINE,*)`): blanks or commas between them, anything after them ignored.
+    fn list(&mut self, what: &str, n: usize) -> Result<(usize, Vec<f64>)> {
         let (line, text) = self.next_line(what)?;
-        let values = parse_numbers(line, &text, what, min)?;
-        Ok((line, values))
+        Ok((line, list_numbers(line, &text, what, n)?))
+    }
+
+    /// The next line's numbers as AVL's `GETFLT` takes them: every item up to `most` must be a
+    /// number, and at least `least` must be there.
+    fn getflt(&mut self, what: &str, most: usize, least: usize) -> Result<(usize, Vec<f64>)> {
+        let (line, text) = self.next_line(what)?;
+        Ok((line, getflt(line, &text, what, most, least)?))
+    }
+
+    fn warn(&mut self, line: usize, message: impl Into<String>) {
+        self.warnings.push(AvlWarning { line, message: message.into() });
     }
 
     fn geometry(mut self) -> Result<AvlGeometry> {
         let (_, title) = self.next_line("the title")?;
-        let (_, mach) = self.numbers("Mach", 1)?;
-        let (line, sym) = self.numbers("IYsym IZsym Zsym", 3)?;
+        let (_, mach) = self.list("Mach", 1)?;
+        let (line, sym) = self.list("IYsym IZsym Zsym", 3)?;
         if sym[1] != 0.0 {
             return Err(error(line, "ground or free-surface images (IZsym ≠ 0) are not supported"));
         }
@@ -152,47 +224,70 @@ impl Parser<'_> {
             return Err(error(line, "antisymmetric flow about y = 0 (IYsym = −1) is not supported"));
         }
         let mirror_all = sym[0] > 0.0;
-        let (_, r) = self.numbers("Sref Cref Bref", 3)?;
-        let (_, p) = self.numbers("Xref Yref Zref", 3)?;
+        let (_, r) = self.list("Sref Cref Bref", 3)?;
+        // AVL takes a non-positive reference quantity as 1.
+        let r: Vec<f64> = r.into_iter().map(|v| if v > 0.0 { v } else { 1.0 }).collect();
+        let (_, p) = self.list("Xref Yref Zref", 3)?;
+        // The profile drag line is optional: a line that is not a number is the first keyword.
         let mut cdp = 0.0;
         if let Some((line, text)) = self.lines.get(self.at).cloned() {
-            if keyword(&text).is_none() {
-                cdp = parse_numbers(line, &text, "CDp", 1)?[0];
+            if let Ok(v) = list_numbers(line, &text, "CDp", 1) {
+                cdp = v[0];
                 self.at += 1;
             }
         }
         let reference = Reference { area: r[0], chord: r[1], span: r[2], point: Vector3::new(p[0], p[1], p[2]) };
-        let mut surfaces = Vec::new();
+        let (mut surfaces, mut surface_options, mut bodies) = (Vec::new(), Vec::new(), Vec::new());
         while self.at < self.lines.len() {
             let (line, text) = self.next_line("a keyword")?;
             match keyword(&text).as_deref() {
-                Some("SURF") => surfaces.push(self.surface(line, mirror_all, surfaces.len())?),
-                Some("BODY") => self.skip_body()?,
-                _ => return Err(error(line, format!("expected SURFACE or BODY, found {text:?}"))),
+                Some("SURF") => {
+                    let (surface, options) = self.surface(line, mirror_all, surfaces.len())?;
+                    surfaces.push(surface);
+                    surface_options.push(options);
+                }
+                Some("BODY") => bodies.push(self.skip_body()?),
+                Some("EOF") => break,
+                _ => self.warn(line, format!("ignored (no surface or body is open): {text:?}")),
             }
         }
-        if surfaces.is_empty() {
-            return Err(error(self.lines.last().map_or(1, |l| l.0), "no SURFACE in the file"));
+        if surfaces.is_empty() && bodies.is_empty() {
+            return Err(error(self.lines.last().map_or(1, |l| l.0), "no SURFACE or BODY in the file"));
         }
-        Ok(AvlGeometry { title, mach: mach[0], reference, cdp, surfaces })
+        let warnings = self.warnings;
+        Ok(AvlGeometry {
+            title,
+            mach: mach[0],
+            reference,
+            cdp,
+            y_symmetric: mirror_all,
+            surfaces,
+            surface_options,
+            bodies,
+            warnings,
+        })
     }
 
-    fn skip_body(&mut self) -> Result<()> {
+    /// Reads past a body (its name, counts and keywords); returns its name.
+    fn skip_body(&mut self) -> Result<String> {
+        let (_, name) = self.next_line("the body name")?;
         while let Some((_, text)) = self.lines.get(self.at) {
             if matches!(keyword(text).as_deref(), Some("SURF" | "BODY")) {
                 break;
             }
             self.at += 1;
         }
-        Ok(())
+        Ok(name)
     }
 
-    fn surface(&mut self, line: usize, mirror_all: bool, index: usize) -> Result<LiftingSurface> {
+    fn surface(&mut self, line: usize, mirror_all: bool, index: usize) -> Result<(LiftingSurface, AvlSurfaceOptions)> {
         let (_, name) = self.next_line("the surface name")?;
-        let (counts_line, counts) = self.numbers("Nchord Cspace [Nspan Sspace]", 2)?;
+        let (counts_line, counts) = self.getflt("Nchord Cspace [Nspan Sspace]", 4, 2)?;
+        // AVL takes the integer part (plus a thousandth for rounding).
         let count = |v: f64| -> Result<usize> {
-            if v.fract() == 0.0 && v >= 1.0 {
-                Ok(v as usize)
+            let n = (v + 0.001).floor();
+            if (1.0..1e6).contains(&n) {
+                Ok(n as usize)
             } else {
                 Err(error(counts_line, format!("panel count {v} is not a positive whole number")))
             }
@@ -215,115 +310,153 @@ impl Parser<'_> {
             wake: true,
             sections: Vec::new(),
             section_lines: Vec::new(),
+            options: AvlSurfaceOptions {
+                load: true,
+                freestream_angles: true,
+                claf: Vec::new(),
+                cdcl: Vec::new(),
+                designs: Vec::new(),
+            },
         };
         while let Some((line, text)) = self.lines.get(self.at).cloned() {
-            let Some(word) = keyword(&text) else {
-                return Err(error(line, format!("expected a keyword, found {text:?}")));
-            };
-            if matches!(word.as_str(), "SURF" | "BODY") {
+            let word = keyword(&text);
+            if matches!(word.as_deref(), Some("SURF" | "BODY" | "EOF")) {
                 break;
             }
             self.at += 1;
-            match word.as_str() {
-                "COMP" | "INDE" => block.component = self.numbers("the component index", 1)?.1[0] as usize,
-                "YDUP" => {
-                    let (value_line, y) = self.numbers("Ydupl", 1)?;
-                    if y[0] != 0.0 {
-                        return Err(error(value_line, "YDUPLICATE about a plane other than y = 0 is not supported"));
+            match word.as_deref() {
+                Some("COMP" | "INDE") => block.component = self.list("the component index", 1)?.1[0] as usize,
+                Some("YDUP") => self.duplicate(line, mirror_all, &mut block)?,
+                Some("SCAL") => block.scale = vector(self.list("Xscale Yscale Zscale", 3)?.1),
+                Some("TRAN") => block.translate = vector(self.list("dX dY dZ", 3)?.1),
+                Some("ANGL") => block.angle = self.list("dAinc", 1)?.1[0].to_radians(),
+                Some("NOWA") => block.wake = false,
+                Some("NOAL") => block.options.freestream_angles = false,
+                Some("NOLO") => block.options.load = false,
+                Some("SECT") => self.section(&mut block)?,
+                Some(w @ ("NACA" | "AFIL" | "AIRF" | "CONT" | "DESI" | "CLAF" | "CDCL")) => {
+                    if block.sections.is_empty() {
+                        self.warn(line, format!("ignored (before any SECTION): {text:?}"));
+                    } else {
+                        let w = w.to_string();
+                        self.section_keyword(&w, line, &text, &mut block)?;
                     }
-                    if mirror_all {
-                        // IYsym = 1 already images every surface; duplicating it too would put
-                        // each half on top of another.
-                        return Err(error(
-                            line,
-                            format!(
-                                "surface {:?} has YDUPLICATE in a file with IYsym = 1, which images it already",
-                                block.name
-                            ),
-                        ));
-                    }
-                    block.duplicate = true;
                 }
-                "SCAL" => block.scale = vector(self.numbers("Xscale Yscale Zscale", 3)?.1),
-                "TRAN" => block.translate = vector(self.numbers("dX dY dZ", 3)?.1),
-                "ANGL" => block.angle = self.numbers("dAinc", 1)?.1[0].to_radians(),
-                "NOWA" => block.wake = false,
-                "NOAL" | "NOLO" => {}
-                "CLAF" | "CDCL" => {
-                    self.numbers("section polar data", 1)?;
-                }
-                "SECT" => self.section(&mut block)?,
-                "NACA" | "AFIL" | "AIRF" | "CONT" | "DESI" => self.section_keyword(&word, line, &mut block)?,
-                _ => return Err(error(line, format!("unknown keyword {text:?}"))),
+                _ => self.warn(line, format!("ignored (not a keyword AVL knows here): {text:?}")),
             }
         }
         block.build()
     }
 
+    /// `YDUPLICATE`: the surface and its image across y = 0.
+    fn duplicate(&mut self, line: usize, mirror_all: bool, block: &mut SurfaceBlock) -> Result<()> {
+        let (value_line, y) = self.list("Ydupl", 1)?;
+        if y[0] != 0.0 {
+            return Err(error(value_line, "YDUPLICATE about a plane other than y = 0 is not supported"));
+        }
+        if mirror_all {
+            // IYsym = 1 already images every surface; duplicating it too would put each half
+            // on top of another.
+            return Err(error(
+                line,
+                format!("surface {:?} has YDUPLICATE in a file with IYsym = 1, which images it already", block.name),
+            ));
+        }
+        block.duplicate = true;
+        Ok(())
+    }
+
     /// A keyword that belongs to the last section: its airfoil (`NACA`, `AFILE`, `AIRFOIL`), a
-    /// control, or a design variable.
-    fn section_keyword(&mut self, word: &str, line: usize, block: &mut SurfaceBlock) -> Result<()> {
-        let section = block.sections.last_mut().ok_or_else(|| error(line, format!("{word} before any SECTION")))?;
+    /// control, a design variable, its lift-slope factor or its polar.
+    fn section_keyword(&mut self, word: &str, line: usize, text: &str, block: &mut SurfaceBlock) -> Result<()> {
+        let k = block.sections.len() - 1;
         match word {
             "NACA" => {
                 let (l, code) = self.next_line("a NACA designation")?;
-                section.0.airfoil = Naca4::parse(&code).map_err(|e| error(l, e.to_string()))?.into();
+                let digits = code.split_whitespace().next().unwrap_or_default();
+                block.sections[k].0.airfoil = Naca4::parse(digits).map_err(|e| error(l, e.to_string()))?.into();
             }
             "AFIL" => {
-                let (l, file) = self.next_line("an airfoil file name")?;
+                let (l, rest) = self.next_line("an airfoil file name")?;
+                let file = file_name(l, &rest)?;
                 let path = self.folder.map_or_else(|| Path::new(&file).to_path_buf(), |f| f.join(&file));
                 let text = std::fs::read_to_string(&path).map_err(|e| error(l, format!("{}: {e}", path.display())))?;
                 let airfoil = CoordinateAirfoil::parse_dat(&text).map_err(|e| error(l, e.to_string()))?;
-                section.0.airfoil = Airfoil::Coordinates(airfoil);
+                block.sections[k].0.airfoil = Airfoil::Coordinates(airfoil);
             }
             "AIRF" => {
+                // The coordinates follow, one pair a line, up to the next line that is not one.
                 let mut coordinates = vec![format!("{} inline", block.name)];
-                while let Some((_, t)) = self.lines.get(self.at) {
-                    if keyword(t).is_some() {
+                while let Some((l, t)) = self.lines.get(self.at) {
+                    if getflt(*l, t, "x y", 2, 2).is_err() {
                         break;
                     }
-                    coordinates.push(t.clone());
+                    coordinates.push(t.replace(',', " "));
                     self.at += 1;
                 }
                 let airfoil =
                     CoordinateAirfoil::parse_dat(&coordinates.join("\n")).map_err(|e| error(line, e.to_string()))?;
-                section.0.airfoil = Airfoil::Coordinates(airfoil);
+                block.sections[k].0.airfoil = Airfoil::Coordinates(airfoil);
             }
             "CONT" => {
                 let (l, text) = self.next_line("name gain Xhinge XYZhvec SgnDup")?;
-                let mut words = text.split_whitespace();
-                let name = words.next().unwrap_or_default().to_string();
-                let rest: Vec<&str> = words.collect();
-                let v = parse_numbers(l, &rest.join(" "), "gain Xhinge XYZhvec SgnDup", 6)?;
-                let axis = Vector3::new(v[2], v[3], v[4]);
-                section.0.controls.push(SectionControl {
-                    name,
-                    gain: v[0],
-                    hinge: v[1],
+                let (name, rest) = text.split_once(char::is_whitespace).unwrap_or((&text, ""));
+                // AVL's defaults for what is left off: gain 1, hinge at the leading edge, the
+                // hinge line's own axis, SgnDup 1.
+                let v = getflt(l, rest, "gain Xhinge XYZhvec SgnDup", 6, 0)?;
+                let at = |i: usize, default: f64| v.get(i).copied().unwrap_or(default);
+                let axis = if v.len() >= 5 { Vector3::new(v[2], v[3], v[4]) } else { Vector3::zeros() };
+                block.sections[k].0.controls.push(SectionControl {
+                    name: name.to_string(),
+                    gain: at(0, 1.0),
+                    hinge: at(1, 0.0),
                     axis: (axis.norm() > 0.0).then_some(axis),
-                    duplicate_sign: v[5],
+                    duplicate_sign: at(5, 1.0),
                 });
             }
-            _ => {}
+            "DESI" => {
+                let (l, text) = self.next_line("name weight")?;
+                let (name, rest) = text.split_once(char::is_whitespace).unwrap_or((&text, ""));
+                let gain = getflt(l, rest, "the design variable's weight", 1, 0)?.first().copied().unwrap_or(1.0);
+                block.options.designs[k].push((name.to_string(), gain));
+            }
+            "CLAF" => {
+                let (l, v) = self.list("the lift-slope factor", 1)?;
+                block.options.claf[k] = if v[0] > 0.0 && v[0] < 2.0 {
+                    v[0]
+                } else {
+                    self.warn(l, format!("CLAF {} is outside 0..2: set to 1, as AVL does", v[0]));
+                    1.0
+                };
+            }
+            "CDCL" => {
+                let (_, v) = self.list("CL1 CD1 CL2 CD2 CL3 CD3", 6)?;
+                block.options.cdcl[k] = Some([v[0], v[1], v[2], v[3], v[4], v[5]]);
+            }
+            _ => self.warn(line, format!("ignored: {text:?}")),
         }
         Ok(())
     }
 
     fn section(&mut self, block: &mut SurfaceBlock) -> Result<()> {
-        let (line, v) = self.numbers("Xle Yle Zle Chord Ainc [Nspan Sspace]", 5)?;
+        let (line, v) = self.getflt("Xle Yle Zle Chord Ainc [Nspan Sspace]", 7, 5)?;
         let le = Vector3::new(v[0], v[1], v[2]).component_mul(&block.scale) + block.translate;
         let chord = v[3] * block.scale.x;
         let twist = v[4].to_radians() + block.angle;
         let section = Section::new(le, chord, twist, Airfoil::default()).map_err(|e| error(line, e.to_string()))?;
-        let spanwise = if v.len() >= 7 { Some((v[5].max(1.0) as usize, spacing(line, v[6])?)) } else { None };
+        let spanwise =
+            if v.len() >= 7 { Some(((v[5] + 0.001).floor().max(1.0) as usize, spacing(line, v[6])?)) } else { None };
         block.sections.push((section, spanwise));
         block.section_lines.push(line);
+        block.options.claf.push(1.0);
+        block.options.cdcl.push(None);
+        block.options.designs.push(Vec::new());
         Ok(())
     }
 }
 
 impl SurfaceBlock {
-    fn build(self) -> Result<LiftingSurface> {
+    fn build(self) -> Result<(LiftingSurface, AvlSurfaceOptions)> {
         let line = self.line;
         let spanwise = match self.spanwise {
             Some((count, spacing)) => Spanwise::Total { count, spacing },
@@ -358,14 +491,15 @@ impl SurfaceBlock {
             };
             error(at.unwrap_or(line), e.to_string())
         })?;
-        Ok(LiftingSurface {
+        let surface = LiftingSurface {
             wing,
             chordwise: self.chordwise,
             chord_spacing: self.chord_spacing,
             spanwise,
             wake: self.wake,
             component: self.component,
-        })
+        };
+        Ok((surface, self.options))
     }
 }
 
@@ -378,18 +512,54 @@ fn vector(v: Vec<f64>) -> Vector3<f64> {
     Vector3::new(v[0], v[1], v[2])
 }
 
-fn parse_numbers(line: usize, text: &str, what: &str, min: usize) -> Result<Vec<f64>> {
-    let values: Vec<f64> = text
-        .split_whitespace()
-        .map(|w| w.parse::<f64>().map_err(|_| error(line, format!("expected numbers ({what}), found {w:?}"))))
-        .collect::<Result<_>>()?;
-    if values.len() < min {
-        return Err(error(line, format!("expected {min} numbers ({what}), found {}", values.len())));
+/// The items of a line of numbers: separated by blanks or commas, as Fortran reads them.
+fn items(text: &str) -> impl Iterator<Item = &str> {
+    text.split(|c: char| c.is_whitespace() || c == ',').filter(|w| !w.is_empty())
+}
+
+/// One number as Fortran writes it (a `d` or `D` exponent too); finite.
+fn number(line: usize, word: &str, what: &str) -> Result<f64> {
+    let v = word
+        .replace(['d', 'D'], "e")
+        .parse::<f64>()
+        .map_err(|_| error(line, format!("expected numbers ({what}), found {word:?}")))?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(error(line, format!("non-finite number {v} ({what})")))
     }
-    if let Some(v) = values.iter().find(|v| !v.is_finite()) {
-        return Err(error(line, format!("non-finite number {v} ({what})")));
+}
+
+/// The first `n` numbers of `text`, as a Fortran list-directed read takes them; the rest of the
+/// line (words, comments) is ignored.
+fn list_numbers(line: usize, text: &str, what: &str, n: usize) -> Result<Vec<f64>> {
+    let values = items(text).take(n).map(|w| number(line, w, what)).collect::<Result<Vec<f64>>>()?;
+    if values.len() < n {
+        return Err(error(line, format!("expected {n} numbers ({what}), found {}", values.len())));
     }
     Ok(values)
+}
+
+/// The numbers of `text` as AVL's `GETFLT` takes them: up to `most` items, each a number, and at
+/// least `least` of them.
+fn getflt(line: usize, text: &str, what: &str, most: usize, least: usize) -> Result<Vec<f64>> {
+    let values = items(text).take(most).map(|w| number(line, w, what)).collect::<Result<Vec<f64>>>()?;
+    if values.len() < least {
+        return Err(error(line, format!("expected {least} numbers ({what}), found {}", values.len())));
+    }
+    Ok(values)
+}
+
+/// A file name as AVL reads it: in double quotes (spaces allowed), or the first word; an `X1 X2`
+/// range may follow (the whole chord is used here).
+fn file_name(line: usize, text: &str) -> Result<String> {
+    match text.strip_prefix('"') {
+        Some(rest) => rest
+            .split_once('"')
+            .map(|(name, _)| name.to_string())
+            .ok_or_else(|| error(line, format!("bad quotes in the file name {text:?}"))),
+        None => Ok(text.split_whitespace().next().unwrap_or_default().to_string()),
+    }
 }
 
 #[cfg(test)]
@@ -431,8 +601,12 @@ SURFACE\nFin\n4 1.0\nSECTION\n3 0 0 0.5 0 3 1.0\nSECTION\n3.2 0 0.8 0.4 0 \n";
             Err(GeometryError::Avl { line, .. }) => assert_eq!(line, 22),
             other => panic!("{other:?}"),
         }
+        // A keyword AVL does not know is skipped with a warning naming its line, as AVL does.
         let unknown = PLANE.replace("NOWAKE", "").replace("ANGLE\n2.0", "FROBNICATE");
-        assert!(matches!(AvlGeometry::parse(&unknown, None), Err(GeometryError::Avl { line: 13, .. })));
+        let g = AvlGeometry::parse(&unknown, None).unwrap();
+        assert_eq!(g.warnings.len(), 1, "{:?}", g.warnings);
+        assert_eq!(g.warnings[0].line, 13);
+        assert!(g.warnings[0].message.contains("FROBNICATE"));
         assert!(AvlGeometry::parse("title\n0\n", None).is_err());
         assert!(AvlGeometry::parse(&PLANE.replace("0 0 0.0\n4.0", "0 1 0.0\n4.0"), None).is_err());
         // IYsym = 1 with a YDUPLICATE surface: refused, naming the surface and the line.
@@ -468,5 +642,41 @@ SURFACE\nFin\n4 1.0\nSECTION\n3 0 0 0.5 0 3 1.0\nSECTION\n3.2 0 0.8 0.4 0 \n";
         // The same sections in order are a wing.
         let ordered = text.replace("SECTION\n0 2 0 1 0", "SECTION\n0 0.5 0 1 0");
         assert!(AvlGeometry::parse(&ordered, None).is_ok());
+    }
+
+    /// What AVL's readers accept: words after the numbers of a header line, commas between
+    /// numbers, a `d` exponent, a `DESIGN` with its `name weight` line, a `CONTROL` with five
+    /// numbers (SgnDup 1), `CLAF` kept (or reset to 1 outside 0..2 with a warning), `NOLOAD` and
+    /// `NOALBE` kept, an `END` line skipped with a warning, a quoted file name.
+    #[test]
+    fn reads_what_avl_reads() {
+        let text = PLANE
+            .replace("#Mach\n0.0\n", "0.0     Mach\n")
+            .replace("4.0 1.0 4.0 ! Sref Cref Bref", "4.0, 1.0, 4.0d0   Sref Cref Bref")
+            .replace("ANGLE\n2.0", "ANGLE\n2.0\nNOLOAD\nNOALBE")
+            .replace(
+                "CONTROL\naileron 1.0 0.75 0 0 0 -1\nSECTION\n0 2 0 1 0",
+                "CONTROL\naileron 1.0 0.75 0 0 0 -1\nDESIGN\ntwist1 0.5\nCLAF\n1.1\nSECTION\n0 2 0 1 0",
+            )
+            .replace(
+                "CONTROL\naileron 1.0 0.75 0 0 0 -1\nBODY",
+                "CONTROL\naileron 1.0 0.75 0 0 0\nCLAF\n3.0\nEND\nBODY",
+            );
+        let g = AvlGeometry::parse(&text, None).unwrap();
+        assert_relative_eq!(g.reference.span, 4.0);
+        let o = &g.surface_options[0];
+        assert!(!o.load && !o.freestream_angles && !o.is_default());
+        assert_eq!(o.claf, [1.1, 1.0]);
+        assert_eq!(o.designs[0], [("twist1".to_string(), 0.5)]);
+        assert_relative_eq!(g.surfaces[0].wing.sections()[1].controls[0].duplicate_sign, 1.0);
+        assert_eq!(g.bodies, ["Fuse"]);
+        let lines: Vec<usize> = g.warnings.iter().map(|w| w.line).collect();
+        assert_eq!(lines.len(), 2, "{:?}", g.warnings);
+        assert!(g.warnings[0].message.contains("CLAF 3") && g.warnings[1].message.contains("END"), "{:?}", g.warnings);
+        assert_eq!(file_name(1, "\"my foil.dat\" 0 1").unwrap(), "my foil.dat");
+        assert!(file_name(1, "\"broken").is_err());
+        // Too few numbers, or a word among the numbers AVL reads, is still an error on its line.
+        let short = PLANE.replace("0.25 0 0\n", "0.25 zero 0\n");
+        assert!(matches!(AvlGeometry::parse(&short, None), Err(GeometryError::Avl { line: 6, .. })));
     }
 }

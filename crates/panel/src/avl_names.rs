@@ -4,8 +4,11 @@
 //! force or moment, then the variable a, b, p, q, r) and, for control `k` (1-based), `CLd<k>` …
 //! `Cnd<k>` and `CDffd<k>` **per degree**, as AVL prints them; `Xnp`.
 
+use crate::error::Result;
+use crate::flow::FlowCondition;
 use crate::loads::{Coefficients, StabilityDerivatives};
-use crate::vortex_lattice::VlmSolution;
+use crate::vortex_lattice::{VlmOptions, VlmSolution, VortexLattice};
+use morph_geometry::{read_avl_print, AvlGeometry};
 
 /// Every quantity of an AVL print, from a solution and its derivatives.
 pub fn avl_quantities(s: &VlmSolution, d: &StabilityDerivatives) -> Vec<(String, f64)> {
@@ -43,4 +46,72 @@ pub fn avl_quantities(s: &VlmSolution, d: &StabilityDerivatives) -> Vec<(String,
 /// The five coefficients AVL gives derivatives of, under its names.
 pub fn five(c: &Coefficients) -> [(&'static str, f64); 5] {
     [("CL", c.lift), ("CY", c.side), ("Cl", c.roll), ("Cm", c.pitch), ("Cn", c.yaw)]
+}
+
+/// How a set of quantities compares with an AVL print: within 1 % of AVL's value, or 0.002
+/// absolute where |AVL| < 0.2 (the issue-level tolerance for AVL's sample files).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Agreement {
+    /// Quantities within the tolerance.
+    pub within: usize,
+    /// Quantities compared (those AVL prints, finite).
+    pub compared: usize,
+    /// Those outside it: name, AVL's value, ours.
+    pub outside: Vec<(String, f64, f64)>,
+}
+
+impl Agreement {
+    /// Adds another comparison's counts.
+    pub fn add(&mut self, other: Agreement) {
+        self.within += other.within;
+        self.compared += other.compared;
+        self.outside.extend(other.outside);
+    }
+}
+
+/// Compares `ours` (as [`avl_quantities`] names them) with the `name = value` pairs of an AVL
+/// print; with `longitudinal_only` (a file with `IYsym = 1`, where AVL solves one half) only the
+/// symmetric motion's quantities ([`is_longitudinal`]).
+pub fn compare_with_avl(avl: &[(String, f64)], ours: &[(String, f64)], longitudinal_only: bool) -> Agreement {
+    let mut a = Agreement::default();
+    for (name, value) in ours {
+        let Some(&(_, reference)) = avl.iter().find(|(n, v)| n == name && v.is_finite()) else { continue };
+        if longitudinal_only && !is_longitudinal(name) {
+            continue;
+        }
+        a.compared += 1;
+        let tolerance = if reference.abs() < 0.2 { 0.002 } else { 0.01 * reference.abs() };
+        if (value - reference).abs() <= tolerance {
+            a.within += 1;
+        } else {
+            a.outside.push((name.clone(), reference, *value));
+        }
+    }
+    a
+}
+
+/// Whether an AVL quantity belongs to the symmetric motion: lift, drag and pitching moment and
+/// their α, q and control derivatives, the Trefftz plane's lift and drag, e and the neutral point.
+pub fn is_longitudinal(name: &str) -> bool {
+    let force = ["CL", "CD", "Cm"].iter().any(|f| name.starts_with(f));
+    let variable = name.ends_with("tot") || name.ends_with('a') || name.ends_with('q') || name.contains('d');
+    (force && variable) || ["CLff", "CDff", "e", "Xnp"].contains(&name)
+}
+
+/// The lattice of an AVL file in AVL's placement and options ([`VlmOptions::avl`]) at α and β
+/// (rad), under AVL's names, with the file's `CDp` added as AVL adds it (to `CDtot`, and along
+/// the wind to the side force), beside AVL's own print of the same case.
+pub fn against_avl_print(geometry: &AvlGeometry, print: &str, alpha: f64, beta: f64) -> Result<Agreement> {
+    let model = VortexLattice::new(geometry.lattice()?, geometry.reference, VlmOptions::avl())?;
+    let (s, d) = model.derivatives(&FlowCondition { beta, ..FlowCondition::new(1.0, alpha) })?;
+    let mut ours = avl_quantities(&s, &d);
+    for (k, v) in &mut ours {
+        match k.as_str() {
+            "CDtot" => *v += geometry.cdp,
+            "CYtot" => *v -= geometry.cdp * beta.sin(),
+            _ => {}
+        }
+    }
+    let (avl, _) = read_avl_print(print);
+    Ok(compare_with_avl(&avl, &ours, geometry.y_symmetric))
 }

@@ -44,7 +44,7 @@ pub mod surface_motion;
 pub mod unsteady;
 pub mod vortex_lattice;
 
-pub use avl_names::avl_quantities;
+pub use avl_names::{against_avl_print, avl_quantities, compare_with_avl, Agreement};
 pub use error::{PanelError, Result};
 pub use flow::FlowCondition;
 pub use loads::{Coefficients, Loads, StabilityDerivatives};

@@ -1,0 +1,101 @@
+//! AVL's own 30 sample files (`tests/data/avl_samples`, from AVL 3.32's `runs/` folder, GPL-2.0,
+//! with AVL's results made by `make_reference.sh` there) through the reader and the vortex lattice.
+//!
+//! Every file reads. Every quantity AVL prints at α = 3°, β = 2° and at α = 6°, β = −4° is compared
+//! with the lattice in AVL's placement, within 1 % of AVL's value or 0.002 absolute where
+//! |AVL| < 0.2. What AVL models and this solver does not yet (bodies, `CLAF`, `NOLOAD`, `NOALBE`,
+//! `CDCL`) moves some files' numbers: the counts of quantities within the tolerance per file are
+//! **regression checks** recorded from this code (`AGREEMENT`), so that a change that loses
+//! agreement fails, and one that gains it is recorded here and in `docs/validation.md`.
+
+use morph_geometry::AvlGeometry;
+use morph_panel::{against_avl_print, Agreement};
+use std::path::{Path, PathBuf};
+
+fn folder() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/avl_samples")
+}
+
+/// The two conditions of the reference prints, degrees.
+const CONDITIONS: [(f64, f64); 2] = [(3.0, 2.0), (6.0, -4.0)];
+
+/// One file against AVL at both conditions.
+fn agreement(name: &str) -> Agreement {
+    let geometry = AvlGeometry::read(&folder().join(format!("{name}.avl"))).unwrap();
+    let mut total = Agreement::default();
+    for (alpha, beta) in CONDITIONS {
+        let print = std::fs::read_to_string(folder().join(format!("{name}_alpha{alpha}_beta{beta}.txt"))).unwrap();
+        total.add(against_avl_print(&geometry, &print, alpha.to_radians(), beta.to_radians()).unwrap());
+    }
+    total
+}
+
+/// Every sample file reads; those with bodies say so, those with keywords AVL skips warn.
+#[test]
+fn every_sample_file_reads() {
+    let mut names: Vec<String> = std::fs::read_dir(folder())
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().to_str()?.strip_suffix(".avl").map(str::to_string))
+        .collect();
+    names.sort();
+    assert_eq!(names.len(), 30, "{names:?}");
+    for name in &names {
+        let g = AvlGeometry::read(&folder().join(format!("{name}.avl"))).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(g.surfaces.len(), g.surface_options.len());
+        if ["bd", "bd2", "sub", "supra", "supraf"].contains(&name.as_str()) {
+            assert!(!g.bodies.is_empty(), "{name} has a body");
+        }
+    }
+    let sample = AvlGeometry::read(&folder().join("sample.avl")).unwrap();
+    assert!(sample.warnings.iter().any(|w| w.message.contains("END")), "{:?}", sample.warnings);
+}
+
+/// Regression check: quantities within 1 % (or 0.002 below 0.2) of AVL per file, of those
+/// compared, recorded from this code. `supraf` is a body alone (no lattice).
+const AGREEMENT: [(&str, usize, usize); 29] = [
+    ("al", 64, 96),
+    ("allegro", 64, 96),
+    ("asond", 108, 108),
+    ("b737", 109, 132),
+    ("bd", 64, 96),
+    ("bd2", 64, 96),
+    ("d81", 87, 132),
+    ("d81t", 45, 132),
+    ("ellip", 36, 40),
+    ("ellip2", 24, 24),
+    ("h", 84, 84),
+    ("h6", 72, 72),
+    ("hershey", 83, 84),
+    ("longwing", 7, 12),
+    ("ow", 46, 71),
+    ("plane", 107, 108),
+    ("sample", 72, 72),
+    ("square", 72, 72),
+    ("sub", 47, 96),
+    ("supergee", 118, 120),
+    ("supra", 110, 120),
+    ("supra0", 114, 120),
+    ("test", 120, 120),
+    ("testcd", 6, 22),
+    ("testdes", 8, 22),
+    ("ttest", 35, 120),
+    ("vanilla", 120, 120),
+    ("vanilla2", 120, 120),
+    ("wing", 96, 96),
+];
+
+#[test]
+fn the_lattice_against_avl_on_its_samples() {
+    let mut failures = Vec::new();
+    let (mut within, mut compared) = (0, 0);
+    for (name, recorded, count) in AGREEMENT {
+        let a = agreement(name);
+        if a.within < recorded || a.compared != count {
+            failures.push(format!("{name}: {} of {} within, recorded {recorded} of {count}", a.within, a.compared));
+        }
+        within += a.within;
+        compared += a.compared;
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+    assert_eq!((within, compared), (2102, 2603), "the totals of AGREEMENT");
+}

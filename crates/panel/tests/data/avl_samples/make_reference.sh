@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# AVL's own results on its sample files: for each NAME.avl, NAME_alphaA_betaB.txt at the two
+# conditions below, AVL's total forces and stability-axis derivatives (OPER, X, ST).
+#
+# AVL 3.32 built from the public source snapshot (RobotLocomotion/avl, commit b67837f; cmake, make,
+# gfortran 12 from Debian), run in this folder so that AFILE/BFIL names resolve:
+#     AVL=/path/to/avl bash make_reference.sh
+set -euo pipefail
+cd "$(dirname "$0")"
+AVL=${AVL:-avl}
+for file in *.avl; do
+  name=${file%.avl}
+  for case in "3 2" "6 -4"; do
+    set -- $case
+    out="${name}_alpha${1}_beta${2}.txt"
+    printf 'LOAD %s\nOPER\nA A %s\nB B %s\nX\nST\n\nQUIT\n' "$file" "$1" "$2" | timeout 60 "$AVL" > /tmp/avl_full.txt 2>&1 || true
+    # The print after ST: its total forces and its derivatives, through the neutral point.
+    python3 - "$out" <<'PY'
+import sys
+text = open("/tmp/avl_full.txt", errors="replace").read()
+start = text.rfind(" Vortex Lattice Output -- Total Forces")
+end = text.find("Neutral point", start)
+if start < 0 or end < 0:
+    sys.exit(f"no ST print for {sys.argv[1]}")
+end = text.find("\n", end)
+open(sys.argv[1], "w").write(text[start:end + 1])
+PY
+  done
+done
