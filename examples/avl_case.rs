@@ -158,6 +158,10 @@ fn modes(geometry: &AvlGeometry, file: &std::path::Path, velocity: f64, args: &A
     for line in &mass.ignored_lines {
         eprintln!("avl_case: warning: {}: line {line} ignored (not a setting or a row of numbers)", file.display());
     }
+    for (line, warning) in &mass.warnings {
+        let at = if *line == 0 { "the totals".to_string() } else { format!("line {line}") };
+        eprintln!("avl_case: warning: {}: {at}: {warning}", file.display());
+    }
     if !(velocity.is_finite() && velocity > 0.0) {
         return Err(format!("--velocity {velocity}: a finite, positive airspeed in m/s"));
     }

@@ -51,7 +51,12 @@ struct Options {
 
 /// Level flight at `airspeed` of the plane with the mass file `mass`, as `avl_case --modes` runs it.
 fn level(mass: &AvlMass, airspeed: f64, options: &Options) -> Result<Flight, String> {
-    let aircraft = avl_aircraft(&geometry(), mass, options.elevator.as_deref()).map_err(|e| e.to_string())?;
+    level_of(&geometry(), mass, airspeed, options)
+}
+
+/// Level flight at `airspeed` of any AVL geometry with the mass file `mass`.
+fn level_of(geometry: &AvlGeometry, mass: &AvlMass, airspeed: f64, options: &Options) -> Result<Flight, String> {
+    let aircraft = avl_aircraft(geometry, mass, options.elevator.as_deref()).map_err(|e| e.to_string())?;
     let mut bounds = TrimBounds::default();
     (bounds.alpha, bounds.elevator) = (TRIM_ALPHA, TRIM_ELEVATOR);
     let target = TrimTarget { airspeed, altitude: 0.0, flight_path_angle: 0.0, time: 0.0 };
@@ -124,9 +129,9 @@ fn modes_agree_with_the_classical_approximations_of_the_model_itself() {
 #[test]
 fn the_mass_files_units_do_not_change_the_modes() {
     // The same aircraft with masses in pounds (Munit = 0.45359237 kg): masses and inertias
-    // divided by Munit, and ρ given in Munit/m³.
+    // divided by Munit; ρ stays in the units the lines name (kg/m³), as AVL's documentation says.
     let munit = 0.453_592_37;
-    let mut text = format!("Lunit = 1.0 m\nMunit = {munit} kg\nTunit = 1.0 s\ng = 9.81\nrho = {}\n", 1.225 / munit);
+    let mut text = format!("Lunit = 1.0 m\nMunit = {munit} kg\nTunit = 1.0 s\ng = 9.81\nrho = 1.225\n");
     for line in MASS.lines().skip(5) {
         let v: Vec<f64> = line.split_whitespace().map(|w| w.parse().unwrap()).collect();
         let scaled: Vec<String> = v
@@ -209,5 +214,45 @@ fn against_avl(label: &'static str, model: Option<ApparentMass>, tolerance: f64)
             m.kind,
             m.eigenvalue
         );
+    }
+}
+
+/// AVL's sample sailplanes with their mass files (AVL 3.32's `runs/`, where g and ρ are in the
+/// units the `Lunit` lines name, and a row's comment holds "="): every one trims at its run file's
+/// first velocity and has all its modes. Supergee (no body, no `CLAF`) against AVL's own `MODE`
+/// roots of that case (`supergee.eig`, run case 1): short period, roll and dutch roll within 3 %.
+#[test]
+fn avl_sample_sailplanes_trim_and_have_avls_modes() {
+    let folder = Path::new(env!("CARGO_MANIFEST_DIR")).join("crates/panel/tests/data/avl_samples");
+    let velocity = |name: &str| -> f64 {
+        let run = std::fs::read_to_string(folder.join(format!("{name}.run"))).unwrap();
+        let line = run.lines().find(|l| l.trim_start().starts_with("velocity")).unwrap();
+        line.split('=').nth(1).unwrap().split_whitespace().next().unwrap().parse().unwrap()
+    };
+    let options = Options { apparent_mass: Some(ApparentMass::Avl), ..Options::default() };
+    for name in ["bd", "bd2", "supra", "supra0", "supergee"] {
+        let geometry = AvlGeometry::read(&folder.join(format!("{name}.avl"))).unwrap();
+        let mass = AvlMass::read(&folder.join(format!("{name}.mass"))).unwrap();
+        assert!((mass.gravity - 9.81).abs() < 1e-9 && (mass.density - 1.225).abs() < 1e-9, "{name}");
+        let f = level_of(&geometry, &mass, velocity(name), &options).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(f.trim.residuals.iter().all(|r| r.abs() < 1e-8), "{name}: {:?}", f.trim.residuals);
+        for kind in [ModeKind::ShortPeriod, ModeKind::Phugoid, ModeKind::DutchRoll, ModeKind::Roll, ModeKind::Spiral] {
+            assert!(f.modes.iter().any(|m| m.kind == kind), "{name}: no {kind:?} in {:?}", f.modes);
+        }
+        if name == "supergee" {
+            let avl = [
+                (ModeKind::Roll, morph_dynamics::Complex::new(-21.678671, 0.0)),
+                (ModeKind::DutchRoll, morph_dynamics::Complex::new(-2.6472728, 4.9168804)),
+                (ModeKind::ShortPeriod, morph_dynamics::Complex::new(-12.596931, 4.5626142)),
+            ];
+            for (kind, reference) in avl {
+                let ours = root(&f, kind);
+                let ours = if ours.im < 0.0 { ours.conj() } else { ours };
+                assert!(
+                    (ours - reference).norm() < 0.03 * reference.norm(),
+                    "{kind:?}: {ours} against AVL's {reference}"
+                );
+            }
+        }
     }
 }
