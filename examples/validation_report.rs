@@ -321,11 +321,6 @@ fn avl_samples() -> Result<()> {
         let geometry = AvlGeometry::read(&folder.join(format!("{name}.avl")))?;
         let mut missing: Vec<String> = geometry.bodies.iter().map(|_| "BODY".to_string()).collect();
         for o in &geometry.surface_options {
-            for (flag, what) in [(!o.load, "NOLOAD"), (!o.freestream_angles, "NOALBE")] {
-                if flag {
-                    missing.push(what.into());
-                }
-            }
             if o.claf.iter().any(|c| (c - 1.0).abs() > 1e-12) {
                 missing.push("CLAF".into());
             }

@@ -498,6 +498,8 @@ impl SurfaceBlock {
             spanwise,
             wake: self.wake,
             component: self.component,
+            load: self.options.load,
+            freestream_angles: self.options.freestream_angles,
         };
         Ok((surface, self.options))
     }

@@ -85,6 +85,10 @@ pub struct LatticeSurface {
     pub wake: bool,
     /// Its component index.
     pub component: usize,
+    /// Whether its loads count in the totals ([`LiftingSurface::load`]).
+    pub load: bool,
+    /// Whether it sees the freestream's angles and rates ([`LiftingSurface::freestream_angles`]).
+    pub freestream_angles: bool,
 }
 
 /// A panel that a control deflects: rotating its normal by `gain · δ` about `axis`.
@@ -305,6 +309,8 @@ impl Lattice {
             strips: first_strip..self.strips.len(),
             wake: surface.wake,
             component: surface.component,
+            load: surface.load,
+            freestream_angles: surface.freestream_angles,
         });
     }
 }

@@ -65,6 +65,11 @@ pub struct LiftingSurface {
     pub wake: bool,
     /// Component index: surfaces of one component see each other's full influence (AVL's `COMPONENT`).
     pub component: usize,
+    /// Whether its loads count in the totals (AVL's `NOLOAD` clears it: a wind tunnel's walls).
+    pub load: bool,
+    /// Whether it sees the freestream's angles and the body rates (AVL's `NOALBE` clears it: it
+    /// then feels only the other surfaces' induced flow).
+    pub freestream_angles: bool,
 }
 
 impl LiftingSurface {
@@ -77,6 +82,8 @@ impl LiftingSurface {
             spanwise: Spanwise::Total { count: spanwise, spacing: span_spacing },
             wake: true,
             component: 0,
+            load: true,
+            freestream_angles: true,
         }
     }
 

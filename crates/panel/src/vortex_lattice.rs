@@ -541,7 +541,16 @@ impl VortexLattice {
         let sum = |c: usize, range: std::ops::Range<usize>| {
             range.fold((Vector3::zeros(), Vector3::zeros()), |(f, m), i| (f + loads[i][c].0, m + loads[i][c].1))
         };
-        let (force, moment) = sum(0, 0..n);
+        // The totals and their derivatives hold the surfaces whose loads count (AVL's NOLOAD).
+        let loaded: Vec<std::ops::Range<usize>> =
+            self.lattice.surfaces.iter().filter(|s| s.load).map(|s| s.panels.clone()).collect();
+        let total_of = |c: usize| {
+            loaded.iter().fold((Vector3::zeros(), Vector3::zeros()), |(f, m), r| {
+                let (df, dm) = sum(c, r.clone());
+                (f + df, m + dm)
+            })
+        };
+        let (force, moment) = total_of(0);
         let total = Loads::new(force, moment, flow, &self.reference);
         let surfaces = self.lattice.surfaces.iter().map(|s| {
             let (f, m) = sum(0, s.panels.clone());
@@ -553,7 +562,7 @@ impl VortexLattice {
             .iter()
             .enumerate()
             .map(|(c, &variable)| {
-                let (df, dm) = sum(c + 1, 0..n);
+                let (df, dm) = total_of(c + 1);
                 let d = base.coefficients(&df, &dm, q, &self.reference);
                 // The axes turn with α and β: the loads' own change of frame.
                 let turning = match variable {
@@ -601,7 +610,11 @@ impl VortexLattice {
         let panels = &self.lattice.panels;
         Mat::from_fn(self.len(), 1 + variables.len(), |j, c| {
             let p = &panels[j].control_point;
-            let air = onset.relative(p, motion.map_or(Vector3::zeros(), |m| m.control(j)));
+            let surface_velocity = motion.map_or(Vector3::zeros(), |m| m.control(j));
+            // A surface that does not see the freestream's angles and rates (AVL's NOALBE) feels
+            // only the induced flow (and its own motion).
+            let sees = self.lattice.surfaces[panels[j].surface].freestream_angles;
+            let air = if sees { onset.relative(p, surface_velocity) } else { -surface_velocity };
             if c == 0 {
                 return -air.dot(&normals[j]);
             }
@@ -612,6 +625,7 @@ impl VortexLattice {
                     .filter(|cp| cp.panel == j)
                     .map(|cp| -air.dot(&(cp.gain * cp.axis.normalize().cross(&normals[j]))))
                     .sum(),
+                _ if !sees => 0.0,
                 v => -onset.rate(v, p).dot(&normals[j]),
             }
         })
@@ -889,7 +903,8 @@ impl VortexLattice {
             .strips
             .iter()
             .zip(&self.lattice.strips)
-            .filter(|(s, _)| s.wake)
+            // A surface whose loads do not count is out of the Trefftz plane too, as in AVL.
+            .filter(|(s, strip)| s.wake && self.lattice.surfaces[strip.surface].load)
             .map(|(s, strip)| {
                 let n = s.left.len() - 1;
                 TrefftzStrip {

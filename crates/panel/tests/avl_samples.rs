@@ -3,8 +3,8 @@
 //!
 //! Every file reads. Every quantity AVL prints at α = 3°, β = 2° and at α = 6°, β = −4° is compared
 //! with the lattice in AVL's placement, within 1 % of AVL's value or 0.002 absolute where
-//! |AVL| < 0.2. What AVL models and this solver does not yet (bodies, `CLAF`, `NOLOAD`, `NOALBE`,
-//! `CDCL`) moves some files' numbers: the counts of quantities within the tolerance per file are
+//! |AVL| < 0.2. What AVL models and this solver does not yet (bodies, `CLAF`, `CDCL`, airfoil files'
+//! camber) moves some files' numbers: the counts of quantities within the tolerance per file are
 //! **regression checks** recorded from this code (`AGREEMENT`), so that a change that loses
 //! agreement fails, and one that gains it is recorded here and in `docs/validation.md`.
 
@@ -60,7 +60,7 @@ const AGREEMENT: [(&str, usize, usize); 29] = [
     ("bd", 64, 96),
     ("bd2", 64, 96),
     ("d81", 87, 132),
-    ("d81t", 45, 132),
+    ("d81t", 88, 132),
     ("ellip", 36, 40),
     ("ellip2", 24, 24),
     ("h", 84, 84),
@@ -78,7 +78,7 @@ const AGREEMENT: [(&str, usize, usize); 29] = [
     ("test", 120, 120),
     ("testcd", 6, 22),
     ("testdes", 8, 22),
-    ("ttest", 35, 120),
+    ("ttest", 120, 120),
     ("vanilla", 120, 120),
     ("vanilla2", 120, 120),
     ("wing", 96, 96),
@@ -97,5 +97,5 @@ fn the_lattice_against_avl_on_its_samples() {
         compared += a.compared;
     }
     assert!(failures.is_empty(), "{failures:#?}");
-    assert_eq!((within, compared), (2102, 2603), "the totals of AGREEMENT");
+    assert_eq!((within, compared), (2230, 2603), "the totals of AGREEMENT");
 }

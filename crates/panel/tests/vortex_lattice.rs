@@ -239,6 +239,30 @@ fn derivatives_equal_finite_differences() {
     }
 }
 
+/// AVL's NOALBE and NOLOAD: a surface that sees no freestream carries no circulation of its own
+/// (far from the wing, only what the wing induces there), and one whose loads do not count leaves the totals and the
+/// Trefftz plane: a wing beside a far NOALBE, NOLOAD plate gives the wing's loads alone.
+#[test]
+fn surfaces_without_freestream_or_load_are_as_avl_has_them() {
+    let (wing, reference) = flat_wing(5.0, 0.0, 4, 8, Spacing::Cosine);
+    let (mut plate, _) = flat_wing(5.0, 0.0, 4, 8, Spacing::Cosine);
+    let lifted = plate.wing.sections().iter().cloned().map(|mut s| {
+        s.leading_edge.z += 200.0;
+        s
+    });
+    plate.wing = Wing::new("plate", lifted.collect(), Layout::Mirrored).unwrap();
+    (plate.load, plate.freestream_angles, plate.component) = (false, false, 1);
+    let flow = FlowCondition { beta: 0.05, rates: Vector3::new(0.1, 0.2, 0.0), ..FlowCondition::new(10.0, 0.1) };
+    let alone = model(std::slice::from_ref(&wing), reference).solve(&flow).unwrap();
+    let both = model(&[wing, plate], reference).solve(&flow).unwrap();
+    let plate_gamma = both.gamma[alone.gamma.len()..].iter().fold(0.0f64, |m, g| m.max(g.abs()));
+    // Only what the wing induces 40 spans away: below (span / distance)² of the wing's own.
+    let bound = (5.0f64 / 200.0).powi(2) * alone.gamma.iter().fold(0.0f64, |m, g| m.max(g.abs()));
+    assert!(plate_gamma < bound, "{plate_gamma} against {bound}");
+    assert_relative_eq!(both.total.force, alone.total.force, epsilon = 1e-6 * alone.total.force.norm());
+    assert_relative_eq!(both.trefftz.drag, alone.trefftz.drag, max_relative = 1e-6);
+}
+
 /// Edge-on to the flow (α = 90°) a flat wing's lift does not respond to α: the neutral point and
 /// the static margin are undefined (NaN), not a ratio of noise.
 #[test]
