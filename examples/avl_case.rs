@@ -269,9 +269,6 @@ fn warn_of_the_file(file: &std::path::Path, geometry: &AvlGeometry) {
     let mut left_out: Vec<String> = geometry.bodies.iter().map(|b| format!("BODY {b:?}")).collect();
     for (surface, options) in geometry.surfaces.iter().zip(&geometry.surface_options) {
         let s = &surface.wing.name;
-        if options.claf.iter().any(|c| (c - 1.0).abs() > 1e-12) {
-            left_out.push(format!("CLAF on {s:?}"));
-        }
         if options.cdcl.iter().any(Option::is_some) {
             left_out.push(format!("CDCL on {s:?}"));
         }

@@ -321,9 +321,6 @@ fn avl_samples() -> Result<()> {
         let geometry = AvlGeometry::read(&folder.join(format!("{name}.avl")))?;
         let mut missing: Vec<String> = geometry.bodies.iter().map(|_| "BODY".to_string()).collect();
         for o in &geometry.surface_options {
-            if o.claf.iter().any(|c| (c - 1.0).abs() > 1e-12) {
-                missing.push("CLAF".into());
-            }
             if o.cdcl.iter().any(Option::is_some) {
                 missing.push("CDCL".into());
             }

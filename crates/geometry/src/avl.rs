@@ -9,9 +9,10 @@
 //! `#` is a comment and `!` ends a line; numbers are separated by blanks or commas, and a line read
 //! for a fixed count of numbers may carry words after them (`0.0   Mach`); a keyword AVL does not
 //! know, or one out of place, is skipped with a warning ([`AvlGeometry::warnings`]); `CLAF` outside
-//! (0, 2) is set to 1 with a warning. `BODY` blocks are read past and named
-//! ([`AvlGeometry::bodies`]); `NOALBE`, `NOLOAD`, `CLAF`, `CDCL` and `DESIGN` are kept
-//! ([`AvlSurfaceOptions`]) for the solvers. Angles in the file are degrees and are converted to
+//! (0, 2) is set to 1 with a warning. `NOLOAD` and `NOALBE` set the surface's
+//! [`LiftingSurface::load`] and [`LiftingSurface::freestream_angles`], `CLAF` its sections'
+//! [`Section::claf`]; `CDCL` and `DESIGN` are kept ([`AvlSurfaceOptions`]); `BODY` blocks are read
+//! past and named ([`AvlGeometry::bodies`]). Angles in the file are degrees and are converted to
 //! radians here; lengths keep the file's unit.
 
 use crate::airfoil::{Airfoil, CoordinateAirfoil};
@@ -475,7 +476,12 @@ impl SurfaceBlock {
                 Spanwise::PerSegment(counts)
             }
         };
-        let sections: Vec<Section> = self.sections.into_iter().map(|(s, _)| s).collect();
+        let sections: Vec<Section> = self
+            .sections
+            .into_iter()
+            .zip(&self.options.claf)
+            .map(|((s, _), claf)| Section { claf: *claf, ..s })
+            .collect();
         let layout = if self.duplicate { Layout::Mirrored } else { Layout::Single };
         if self.duplicate && sections.iter().any(|s| s.leading_edge.y < -1e-12) {
             return Err(error(line, format!("duplicated surface {:?} has sections at y < 0", self.name)));

@@ -9,7 +9,7 @@
 
 use crate::error::{GeometryError, Result};
 use crate::lattice::{ControlPanel, LatticePanel};
-use crate::spacing::{avl_chordwise, avl_spanwise, ChordwisePoints};
+use crate::spacing::{avl_chordwise, avl_control_points, avl_spanwise, ChordwisePoints};
 use crate::surface::{section_breaks, LiftingSurface, Spanwise};
 use crate::wing::{spanwise_distance, Section, SectionControl};
 use nalgebra::Vector3;
@@ -33,14 +33,15 @@ pub(crate) struct AvlStrip {
 
 /// The strips of one chain of sections, in the chain's order (AVL's `MAKESURF`).
 pub(crate) fn strips(surface: &LiftingSurface, sections: &[Section], spanwise: &Spanwise) -> Result<Vec<AvlStrip>> {
-    let chord = avl_chordwise(surface.chordwise, surface.chord_spacing.avl_parameter())?;
+    let parameter = surface.chord_spacing.avl_parameter();
+    let chord = avl_chordwise(surface.chordwise, parameter)?;
     let lengths: Vec<f64> = sections.windows(2).map(|p| spanwise_distance(&p[0], &p[1])).collect();
     let nodes = spanwise_nodes(&surface.wing.name, &lengths, spanwise)?;
     let mut out = Vec::new();
     for (k, segment) in nodes.iter().enumerate() {
         let (a, b) = (&sections[k], &sections[k + 1]);
         for strip in segment {
-            out.push(strip_of(a, b, *strip, &chord));
+            out.push(strip_of(a, b, *strip, &chord, parameter));
         }
     }
     Ok(out)
@@ -90,7 +91,13 @@ fn spanwise_nodes(name: &str, lengths: &[f64], spanwise: &Spanwise) -> Result<Ve
 }
 
 /// One strip between sections `a` and `b` at segment fractions `[f1, fc, f2]`.
-fn strip_of(a: &Section, b: &Section, [f1, fc, f2]: [f64; 3], chord: &ChordwisePoints) -> AvlStrip {
+fn strip_of(
+    a: &Section,
+    b: &Section,
+    [f1, fc, f2]: [f64; 3],
+    chord: &ChordwisePoints,
+    spacing_parameter: f64,
+) -> AvlStrip {
     let le = |f: f64| a.leading_edge + (b.leading_edge - a.leading_edge) * f;
     let ch = |f: f64| a.chord + (b.chord - a.chord) * f;
     let (le1, le2, lec) = (le(f1), le(f2), le(fc));
@@ -109,6 +116,13 @@ fn strip_of(a: &Section, b: &Section, [f1, fc, f2]: [f64; 3], chord: &ChordwiseP
         (1.0 - fc) * (a.chord / cc) * a.airfoil.mean_line_slope(x) + fc * (b.chord / cc) * b.airfoil.mean_line_slope(x)
     };
     let n = chord.vortices.len();
+    // The strip's lift-slope factor, chord-weighted between the sections as AVL weights it.
+    let claf = (1.0 - fc) * (a.chord / cc) * a.claf + fc * (b.chord / cc) * b.claf;
+    let control_points = if (claf - 1.0).abs() > 1e-12 {
+        std::borrow::Cow::Owned(avl_control_points(n, spacing_parameter, claf))
+    } else {
+        std::borrow::Cow::Borrowed(&chord.controls)
+    };
     let at = |p: Vector3<f64>, c: f64, x: f64| p + Vector3::new(x * c, 0.0, 0.0);
     let panels: Vec<LatticePanel> = (0..n)
         .map(|i| {
@@ -116,14 +130,14 @@ fn strip_of(a: &Section, b: &Section, [f1, fc, f2]: [f64; 3], chord: &ChordwiseP
             let corners = [at(le1, c1, x0), at(le2, c2, x0), at(le2, c2, x1), at(le1, c1, x1)];
             let bound = [at(le1, c1, chord.vortices[i]), at(le2, c2, chord.vortices[i])];
             let along = (bound[1] - bound[0]).normalize();
-            let angle = incidence - slope(chord.controls[i]).atan();
+            let angle = incidence - slope(control_points[i]).atan();
             let camber_line = Vector3::new(angle.cos(), 0.0, 0.0) - strip_normal * angle.sin();
             let normal = camber_line.cross(&along).normalize();
             let area = 0.5 * (corners[2] - corners[0]).cross(&(corners[1] - corners[3])).norm();
             LatticePanel {
                 corners,
                 bound,
-                control_point: at(lec, cc, chord.controls[i]),
+                control_point: at(lec, cc, control_points[i]),
                 force_point: at(lec, cc, chord.vortices[i]),
                 normal,
                 area,

@@ -134,8 +134,28 @@ pub fn avl_chordwise(n: usize, p: f64) -> Result<ChordwisePoints> {
     Ok(ChordwisePoints {
         edges,
         vortices: (1..=n).map(|i| blend(i, 1.0)).collect(),
-        controls: (1..=n).map(|i| blend(i, 3.0)).collect(),
+        controls: avl_control_points(n, p, 1.0),
     })
+}
+
+/// The control points of [`avl_chordwise`] for a lift-slope factor `claf` (AVL's `CLAF`): each
+/// panel's control point at quarter step $1 + 2\,\mathrm{CLAF}$ of the spacing's four, so 1 gives the
+/// usual three-quarter point (AVL's `CSPACER`).
+pub fn avl_control_points(n: usize, p: f64, claf: f64) -> Vec<f64> {
+    let [w0, w1, w2] = avl_weights(p);
+    let nf = n as f64;
+    let (d1, d2, d0) = (PI / (4.0 * nf + 2.0), 0.5 * PI / (4.0 * nf + 1.0), 1.0 / (4.0 * nf));
+    let step = 1.0 + 2.0 * claf;
+    (1..=n)
+        .map(|i| {
+            let i = i as f64;
+            let uniform = (4.0 * i - 4.0 + step) * d0;
+            let cosine = 0.5 * (1.0 - ((4.0 * i - 3.0 + step) * d1).cos());
+            let sine =
+                if p >= 0.0 { 1.0 - ((4.0 * i - 3.0 + step) * d2).cos() } else { ((4.0 * i - 4.0 + step) * d2).sin() };
+            w0 * uniform + w1 * cosine + w2 * sine
+        })
+        .collect()
 }
 
 /// AVL's spanwise points for `n` strips and spacing parameter `p`: `2n + 1` fractions

@@ -32,6 +32,10 @@ pub struct Section {
     pub airfoil: Airfoil,
     /// Control surfaces that start, continue or end at this section.
     pub controls: Vec<SectionControl>,
+    /// The section's lift-slope factor (AVL's `CLAF`, 1 for thin-airfoil theory's 2π): AVL's
+    /// placement moves each element's control point from its three-quarter point to
+    /// $\tfrac14 + \tfrac12\,\mathrm{CLAF}$ of its chord, which scales its lift slope by it.
+    pub claf: f64,
 }
 
 impl Section {
@@ -46,6 +50,7 @@ impl Section {
             twist: finite("twist", twist)?,
             airfoil,
             controls: Vec::new(),
+            claf: 1.0,
         })
     }
 

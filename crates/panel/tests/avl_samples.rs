@@ -3,8 +3,7 @@
 //!
 //! Every file reads. Every quantity AVL prints at α = 3°, β = 2° and at α = 6°, β = −4° is compared
 //! with the lattice in AVL's placement, within 1 % of AVL's value or 0.002 absolute where
-//! |AVL| < 0.2. What AVL models and this solver does not yet (bodies, `CLAF`, `CDCL`, airfoil files'
-//! camber) moves some files' numbers: the counts of quantities within the tolerance per file are
+//! |AVL| < 0.2. What AVL models and this solver does not yet (bodies, `CDCL`, airfoil files' camber) moves some files' numbers: the counts of quantities within the tolerance per file are
 //! **regression checks** recorded from this code (`AGREEMENT`), so that a change that loses
 //! agreement fails, and one that gains it is recorded here and in `docs/validation.md`.
 
@@ -59,14 +58,14 @@ const AGREEMENT: [(&str, usize, usize); 29] = [
     ("b737", 109, 132),
     ("bd", 64, 96),
     ("bd2", 64, 96),
-    ("d81", 87, 132),
-    ("d81t", 88, 132),
+    ("d81", 101, 132),
+    ("d81t", 100, 132),
     ("ellip", 36, 40),
     ("ellip2", 24, 24),
     ("h", 84, 84),
     ("h6", 72, 72),
     ("hershey", 83, 84),
-    ("longwing", 7, 12),
+    ("longwing", 12, 12),
     ("ow", 46, 71),
     ("plane", 107, 108),
     ("sample", 72, 72),
@@ -97,5 +96,28 @@ fn the_lattice_against_avl_on_its_samples() {
         compared += a.compared;
     }
     assert!(failures.is_empty(), "{failures:#?}");
-    assert_eq!((within, compared), (2230, 2603), "the totals of AGREEMENT");
+    assert_eq!((within, compared), (2261, 2603), "the totals of AGREEMENT");
+}
+
+/// `CLAF` moves each element's control point to 1/4 + CLAF/2 of its chord, as AVL does: on a wing
+/// of aspect ratio 50 with one chordwise element the lift slope grows by the factor, less the
+/// finite span's share (lifting-line theory: CLAF (1 + 2/A)/(1 + 2 CLAF/A) = 1.0958 for 1.1),
+/// within 0.5 %.
+#[test]
+fn claf_scales_the_lift_slope() {
+    let file = |claf: &str| {
+        format!(
+            "AR 50\n0\n0 0 0\n50 1 50\n0.25 0 0\nSURFACE\nWing\n1 0 40 0\nYDUPLICATE\n0\n\
+             SECTION\n0 0 0 1 0\n{claf}SECTION\n0 25 0 1 0\n{claf}"
+        )
+    };
+    let slope = |claf: &str| {
+        let g = AvlGeometry::parse(&file(claf), None).unwrap();
+        let model =
+            morph_panel::VortexLattice::new(g.lattice().unwrap(), g.reference, morph_panel::VlmOptions::avl()).unwrap();
+        model.derivatives(&morph_panel::FlowCondition::new(1.0, 0.05)).unwrap().1.alpha.lift
+    };
+    let ratio = slope("CLAF\n1.1\n") / slope("");
+    let lifting_line = 1.1 * (1.0 + 2.0 / 50.0) / (1.0 + 2.2 / 50.0);
+    assert!((ratio / lifting_line - 1.0).abs() < 0.005, "{ratio} against {lifting_line}");
 }
