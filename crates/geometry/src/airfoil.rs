@@ -110,7 +110,7 @@ impl Airfoil {
 }
 
 /// A section given by coordinates, split at its leading edge into upper and lower surfaces,
-/// each sorted from leading to trailing edge and normalised to unit chord.
+/// each sorted from leading to trailing edge and scaled to unit chord along its own x axis.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CoordinateAirfoil {
     /// The section's name (the first line of its file).
@@ -121,8 +121,9 @@ pub struct CoordinateAirfoil {
 
 impl CoordinateAirfoil {
     /// A section from its upper and lower surfaces, each from leading edge to trailing edge.
-    /// Both are translated, rotated and scaled so that the leading edge (the point farthest from
-    /// the trailing edge's midpoint) is at the origin and the trailing edge at `(1, 0)`.
+    /// Both are translated and scaled so that the leading edge (the surfaces' first point) is at
+    /// the origin and the trailing edge's midpoint at x = 1; they are not turned, so the file's x
+    /// axis stays the zero-incidence line, as AVL reads such files.
     pub fn from_surfaces(name: &str, upper: &[[f64; 2]], lower: &[[f64; 2]]) -> Result<Self> {
         for (surface, points) in [("upper", upper), ("lower", lower)] {
             if points.len() < 2 {
@@ -139,18 +140,19 @@ impl CoordinateAirfoil {
             }
         }
         let (ue, le) = (upper[upper.len() - 1], lower[lower.len() - 1]);
-        let te = [0.5 * (ue[0] + le[0]), 0.5 * (ue[1] + le[1])];
         let lead = upper[0];
-        let (dx, dy) = (te[0] - lead[0], te[1] - lead[1]);
-        let chord = dx.hypot(dy);
-        if chord <= 1e-12 {
-            return Err(GeometryError::Coordinates { line: 0, message: "leading and trailing edges coincide".into() });
+        // The file's own x axis is the section's zero-incidence line, as AVL and XFoil take it:
+        // the coordinates are scaled to unit chord along x and moved so that the leading edge is
+        // at the origin, not turned onto the line from the leading to the trailing edge (a file
+        // whose nose sits above its tail keeps that incidence).
+        let chord = 0.5 * (ue[0] + le[0]) - lead[0];
+        if !(chord > 1e-12) {
+            return Err(GeometryError::Coordinates {
+                line: 0,
+                message: "the trailing edge does not lie aft of the leading edge".into(),
+            });
         }
-        let (c, s) = (dx / chord, dy / chord);
-        let map = |p: &[f64; 2]| {
-            let (x, y) = (p[0] - lead[0], p[1] - lead[1]);
-            [(c * x + s * y) / chord, (-s * x + c * y) / chord]
-        };
+        let map = |p: &[f64; 2]| [(p[0] - lead[0]) / chord, (p[1] - lead[1]) / chord];
         let normalise = |points: &[[f64; 2]]| -> Result<Vec<[f64; 2]>> {
             let mapped: Vec<[f64; 2]> = points.iter().map(map).collect();
             if mapped.windows(2).any(|w| w[1][0] < w[0][0] - 1e-9) {

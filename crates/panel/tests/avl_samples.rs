@@ -3,7 +3,7 @@
 //!
 //! Every file reads. Every quantity AVL prints at α = 3°, β = 2° and at α = 6°, β = −4° is compared
 //! with the lattice in AVL's placement, within 1 % of AVL's value or 0.002 absolute where
-//! |AVL| < 0.2. What AVL models and this solver does not yet (bodies, `CDCL`, airfoil files' camber) moves some files' numbers: the counts of quantities within the tolerance per file are
+//! |AVL| < 0.2. What AVL models and this solver does not yet (bodies, `CDCL`) moves some files' numbers: the counts of quantities within the tolerance per file are
 //! **regression checks** recorded from this code (`AGREEMENT`), so that a change that loses
 //! agreement fails, and one that gains it is recorded here and in `docs/validation.md`.
 
@@ -52,28 +52,28 @@ fn every_sample_file_reads() {
 /// Regression check: quantities within 1 % (or 0.002 below 0.2) of AVL per file, of those
 /// compared, recorded from this code. `supraf` is a body alone (no lattice).
 const AGREEMENT: [(&str, usize, usize); 29] = [
-    ("al", 64, 96),
-    ("allegro", 64, 96),
+    ("al", 94, 96),
+    ("allegro", 94, 96),
     ("asond", 108, 108),
-    ("b737", 109, 132),
-    ("bd", 64, 96),
-    ("bd2", 64, 96),
-    ("d81", 101, 132),
-    ("d81t", 100, 132),
+    ("b737", 113, 132),
+    ("bd", 89, 96),
+    ("bd2", 89, 96),
+    ("d81", 128, 132),
+    ("d81t", 128, 132),
     ("ellip", 36, 40),
     ("ellip2", 24, 24),
     ("h", 84, 84),
     ("h6", 72, 72),
     ("hershey", 83, 84),
     ("longwing", 12, 12),
-    ("ow", 46, 71),
+    ("ow", 39, 71),
     ("plane", 107, 108),
     ("sample", 72, 72),
     ("square", 72, 72),
     ("sub", 47, 96),
     ("supergee", 118, 120),
-    ("supra", 110, 120),
-    ("supra0", 114, 120),
+    ("supra", 111, 120),
+    ("supra0", 117, 120),
     ("test", 120, 120),
     ("testcd", 6, 22),
     ("testdes", 8, 22),
@@ -96,7 +96,7 @@ fn the_lattice_against_avl_on_its_samples() {
         compared += a.compared;
     }
     assert!(failures.is_empty(), "{failures:#?}");
-    assert_eq!((within, compared), (2261, 2603), "the totals of AGREEMENT");
+    assert_eq!((within, compared), (2427, 2603), "the totals of AGREEMENT");
 }
 
 /// `CLAF` moves each element's control point to 1/4 + CLAF/2 of its chord, as AVL does: on a wing
