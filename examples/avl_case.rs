@@ -12,7 +12,7 @@
 //! which grows with lift and which a lattice of zero thickness does not have.
 //!
 //! ```text
-//! cargo run --release --example avl_case -- FILE.avl [--alpha DEG] [--beta DEG] [--method vlm|panel]
+//! cargo run --release --example avl_case -- FILE.avl [--alpha DEG] [--beta DEG] [--method vlm|panel] [--strips]
 //! cargo run --release --example avl_case -- FILE.avl --mass FILE.mass --velocity V --modes \
 //!     [--apparent-mass | --apparent-mass-as-avl] [--elevator NAME]
 //! ```
@@ -56,12 +56,14 @@ struct Arguments {
     modes: bool,
     apparent_mass: Option<ApparentMass>,
     elevator: Option<String>,
+    strips: bool,
 }
 
 fn arguments() -> Result<Arguments, String> {
     let mut args = std::env::args().skip(1);
     let (mut file, mut alpha, mut beta, mut panel) = (None, 0.0, 0.0, false);
     let (mut mass, mut velocity, mut modes, mut apparent_mass, mut elevator) = (None, None, false, None, None);
+    let mut strips = false;
     while let Some(arg) = args.next() {
         let mut number = |name: &str| -> Result<f64, String> {
             args.next().and_then(|v| v.parse().ok()).ok_or_else(|| format!("{name} needs a number of degrees"))
@@ -75,6 +77,7 @@ fn arguments() -> Result<Arguments, String> {
                 velocity = Some(v);
             }
             "--modes" => modes = true,
+            "--strips" => strips = true,
             "--apparent-mass" => apparent_mass = Some(ApparentMass::FlatPlate),
             "--apparent-mass-as-avl" => apparent_mass = Some(ApparentMass::Avl),
             "--elevator" => elevator = Some(args.next().ok_or("--elevator needs a control name")?),
@@ -104,6 +107,7 @@ fn arguments() -> Result<Arguments, String> {
         modes,
         apparent_mass,
         elevator,
+        strips,
     })
 }
 
@@ -138,7 +142,8 @@ fn run() -> Result<String, String> {
         ("CDi", c.drag),
         ("CDp", geometry.cdp),
         ("CDff", s.trefftz.drag),
-        ("CY", c.side),
+        // AVL adds the file's CDp along the wind: its share along y is in CY.
+        ("CY", c.side - geometry.cdp * flow.beta.sin()),
         ("Cl", c.roll),
         ("Cm", c.pitch),
         ("Cn", c.yaw),
@@ -149,7 +154,36 @@ fn run() -> Result<String, String> {
     fields.extend(derivative_fields(&d));
     fields.push(("n_vortices".into(), model.len() as f64));
     fields.push(("solve_ms".into(), solve_ms));
-    Ok(json(&fields))
+    let mut out = json(&fields);
+    if args.strips {
+        out.pop();
+        out.push_str(&format!(", \"strips\": {}}}", strip_table(&geometry, &s.strips)));
+    }
+    Ok(out)
+}
+
+/// AVL's strip table (its `FS`): each strip's surface, leading-edge y and z, chord and area (in
+/// the file's lengths), c·cl, cl, cd and cm about its quarter chord.
+fn strip_table(geometry: &AvlGeometry, strips: &[morph_dynamics::panel::StripLoad]) -> String {
+    let rows: Vec<String> = strips
+        .iter()
+        .map(|s| {
+            let name = geometry.surfaces.get(s.surface).map_or("?", |g| g.wing.name.as_str());
+            let number = |v: f64| if v.is_finite() { format!("{v}") } else { "null".into() };
+            format!(
+                "{{\"surface\": {name:?}, \"y\": {}, \"z\": {}, \"chord\": {}, \"area\": {}, \"c_cl\": {}, \"cl\": {}, \"cd\": {}, \"cm_c4\": {}}}",
+                number(s.position.y),
+                number(s.position.z),
+                number(s.chord),
+                number(s.chord * s.width),
+                number(s.ccl),
+                number(s.cl),
+                number(s.cd),
+                number(s.cm)
+            )
+        })
+        .collect();
+    format!("[{}]", rows.join(", "))
 }
 
 /// Level-flight trim and modes.

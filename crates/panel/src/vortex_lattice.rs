@@ -326,6 +326,11 @@ pub struct StripLoad {
     pub ccl: f64,
     /// $c_l$.
     pub cl: f64,
+    /// $c_d$: the strip's near-field (induced) force along the freestream per $q$ and its area.
+    pub cd: f64,
+    /// $c_{m,c/4}$: the strip's moment about its quarter-chord point, about its spanwise axis
+    /// (nose up positive), per $q$, its area and its chord.
+    pub cm: f64,
 }
 
 impl VortexLattice {
@@ -884,6 +889,13 @@ impl VortexLattice {
                 // The strip's "up": its normal with the freestream part removed.
                 let up = (panel.normal - drag * panel.normal.dot(&drag)).normalize();
                 let ccl = f.dot(&up) / (q * s.width);
+                // Its spanwise axis, the right way for a wing (pitch nose up positive).
+                let along = (panel.bound[1] - panel.bound[0]).normalize();
+                let along = if along.y < 0.0 { -along } else { along };
+                let quarter = s.leading_edge + Vector3::new(0.25 * s.chord, 0.0, 0.0);
+                let moment: Vector3<f64> =
+                    s.panels.clone().map(|i| (self.lattice.panels[i].force_point - quarter).cross(&forces[i])).sum();
+                let area = s.chord * s.width;
                 StripLoad {
                     surface: s.surface,
                     position: s.leading_edge,
@@ -891,6 +903,8 @@ impl VortexLattice {
                     width: s.width,
                     ccl,
                     cl: ccl / s.chord,
+                    cd: f.dot(&drag) / (q * area),
+                    cm: moment.dot(&along) / (q * area * s.chord),
                 }
             })
             .collect()

@@ -121,3 +121,45 @@ fn claf_scales_the_lift_slope() {
     let lifting_line = 1.1 * (1.0 + 2.0 / 50.0) / (1.0 + 2.2 / 50.0);
     assert!((ratio / lifting_line - 1.0).abs() < 0.005, "{ratio} against {lifting_line}");
 }
+
+/// The strip loads beside AVL's strip table (`FS`) of `vanilla.avl` at α = 3°, strip by strip
+/// (matched by spanwise station, chord and area): c·cl and cl within 0.5 % or 0.002, cd within
+/// 0.001, the quarter-chord moment within 2 % or 0.002 (here the legs' forces are taken at the
+/// bound vortex, which AVL's table does not do).
+#[test]
+fn strip_loads_are_avls() {
+    let geometry = AvlGeometry::read(&folder().join("vanilla.avl")).unwrap();
+    let model = morph_panel::VortexLattice::new(
+        geometry.lattice().unwrap(),
+        geometry.reference,
+        morph_panel::VlmOptions::avl(),
+    )
+    .unwrap();
+    let s = model.solve(&morph_panel::FlowCondition::new(1.0, 3f64.to_radians())).unwrap();
+    let text = std::fs::read_to_string(folder().join("vanilla_strips_alpha3.txt")).unwrap();
+    // Rows: j, Yle, Chord, Area, c cl, ai, cl_norm, cl, cd, cdv, cm_c/4, cm_LE, C.P.x/c.
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .filter_map(|l| l.split_whitespace().map(|w| w.parse::<f64>().ok()).collect::<Option<Vec<f64>>>())
+        .filter(|v| v.len() == 13)
+        .collect();
+    assert_eq!(rows.len(), s.strips.len());
+    let near = |a: f64, b: f64, relative: f64, absolute: f64| (a - b).abs() <= (relative * b.abs()).max(absolute);
+    for r in &rows {
+        let ours = s
+            .strips
+            .iter()
+            .min_by(|a, b| {
+                let d = |x: &&morph_panel::StripLoad| {
+                    (x.position.y - r[1]).abs() + (x.chord - r[2]).abs() + (x.chord * x.width - r[3]).abs()
+                };
+                d(a).total_cmp(&d(b))
+            })
+            .unwrap();
+        let what = format!("strip {} (y {}, chord {})", r[0], r[1], r[2]);
+        assert!(near(ours.ccl, r[4], 0.005, 0.002), "{what}: c cl {} against {}", ours.ccl, r[4]);
+        assert!(near(ours.cl, r[7], 0.005, 0.002), "{what}: cl {} against {}", ours.cl, r[7]);
+        assert!(near(ours.cd, r[8], 0.0, 0.001), "{what}: cd {} against {}", ours.cd, r[8]);
+        assert!(near(ours.cm, r[10], 0.02, 0.002), "{what}: cm {} against {}", ours.cm, r[10]);
+    }
+}

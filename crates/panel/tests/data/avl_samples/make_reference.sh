@@ -27,3 +27,6 @@ open(sys.argv[1], "w").write(text[start:end + 1])
 PY
   done
 done
+# AVL's strip table (FS) of vanilla.avl at α = 3°, for the strip loads.
+printf 'LOAD vanilla.avl\nOPER\nA A 3\nX\nFS\n\nQUIT\n' | timeout 60 "$AVL" > /tmp/avl_full.txt 2>&1 || true
+sed -n "/Surface and Strip Forces by surface/,/^ ------/p" /tmp/avl_full.txt | sed "$ d" > vanilla_strips_alpha3.txt
