@@ -13,6 +13,7 @@
 //!
 //! ```text
 //! cargo run --release --example avl_case -- FILE.avl [--alpha DEG] [--beta DEG] [--method vlm|panel] [--strips]
+//! cargo run --release --example avl_case -- FILE.avl --run FILE.run [--case N]
 //! cargo run --release --example avl_case -- FILE.avl --mass FILE.mass --velocity V --modes \
 //!     [--apparent-mass | --apparent-mass-as-avl] [--elevator NAME]
 //! ```
@@ -35,8 +36,9 @@ use morph_dynamics::control::modes::ModeKind;
 use morph_dynamics::control::trim::{TrimBounds, TrimTarget};
 use morph_dynamics::dynamics::aero::AeroInput;
 use morph_dynamics::dynamics::morph::MorphState;
-use morph_dynamics::geometry::{AvlGeometry, AvlMass, SurfaceMesh};
+use morph_dynamics::geometry::{parse_run_cases, AvlGeometry, AvlMass, SurfaceMesh};
 use morph_dynamics::panel::avl_names::five;
+use morph_dynamics::panel::avl_run::solve_avl_run_case;
 use morph_dynamics::panel::flight::avl::{apparent_mass, avl_aircraft, ApparentMass, TRIM_ALPHA, TRIM_ELEVATOR};
 use morph_dynamics::panel::source_doublet::{PanelMethod, PanelOptions};
 use morph_dynamics::panel::{FlowCondition, ResolutionWarning, StabilityDerivatives, VlmOptions, VortexLattice};
@@ -57,6 +59,8 @@ struct Arguments {
     apparent_mass: Option<ApparentMass>,
     elevator: Option<String>,
     strips: bool,
+    run: Option<PathBuf>,
+    case: Option<usize>,
 }
 
 fn arguments() -> Result<Arguments, String> {
@@ -64,6 +68,7 @@ fn arguments() -> Result<Arguments, String> {
     let (mut file, mut alpha, mut beta, mut panel) = (None, 0.0, 0.0, false);
     let (mut mass, mut velocity, mut modes, mut apparent_mass, mut elevator) = (None, None, false, None, None);
     let mut strips = false;
+    let (mut run, mut case) = (None, None);
     while let Some(arg) = args.next() {
         let mut number = |name: &str| -> Result<f64, String> {
             args.next().and_then(|v| v.parse().ok()).ok_or_else(|| format!("{name} needs a number of degrees"))
@@ -78,6 +83,11 @@ fn arguments() -> Result<Arguments, String> {
             }
             "--modes" => modes = true,
             "--strips" => strips = true,
+            "--run" => run = Some(PathBuf::from(args.next().ok_or("--run needs a run file")?)),
+            "--case" => {
+                let n = args.next().and_then(|v| v.parse::<usize>().ok()).filter(|n| *n > 0);
+                case = Some(n.ok_or("--case needs a run case's number (1, 2, …)")?);
+            }
             "--apparent-mass" => apparent_mass = Some(ApparentMass::FlatPlate),
             "--apparent-mass-as-avl" => apparent_mass = Some(ApparentMass::Avl),
             "--elevator" => elevator = Some(args.next().ok_or("--elevator needs a control name")?),
@@ -108,6 +118,8 @@ fn arguments() -> Result<Arguments, String> {
         apparent_mass,
         elevator,
         strips,
+        run,
+        case,
     })
 }
 
@@ -126,6 +138,9 @@ fn run() -> Result<String, String> {
     let flow = FlowCondition { beta: args.beta, ..FlowCondition::new(1.0, args.alpha) };
     if args.panel {
         return panel(&geometry, &flow, start);
+    }
+    if let Some(run) = &args.run {
+        return run_cases(&geometry, run, args.case);
     }
     if let (true, Some(file), Some(velocity)) = (args.modes, &args.mass, args.velocity) {
         return modes(&geometry, file, velocity, &args);
@@ -160,6 +175,49 @@ fn run() -> Result<String, String> {
         out.push_str(&format!(", \"strips\": {}}}", strip_table(&geometry, &s.strips)));
     }
     Ok(out)
+}
+
+/// AVL's run cases of `file` (all, or case `only`), each solved to its constraints as AVL's `X`
+/// solves it: a JSON array of the converged states with every coefficient.
+fn run_cases(geometry: &AvlGeometry, file: &std::path::Path, only: Option<usize>) -> Result<String, String> {
+    let text = std::fs::read_to_string(file).map_err(|e| format!("{}: {e}", file.display()))?;
+    let cases = parse_run_cases(&text).map_err(|e| format!("{}: {e}", file.display()))?;
+    if let Some(n) = only.filter(|n| !cases.iter().any(|c| c.number == *n)) {
+        return Err(format!("{}: no run case {n} (the file has {})", file.display(), cases.len()));
+    }
+    let mut out = Vec::new();
+    for case in cases.iter().filter(|c| only.is_none_or(|n| c.number == n)) {
+        if case.parameter("Mach").is_some_and(|m| m != 0.0) {
+            eprintln!("avl_case: warning: run case {}: its Mach is not modelled here", case.number);
+        }
+        let r = solve_avl_run_case(geometry, case).map_err(|e| e.to_string())?;
+        let c = r.solution.total.coefficients;
+        let cdo = case.parameter("CDo").unwrap_or(geometry.cdp);
+        let mut fields = named(&[
+            ("case", case.number as f64),
+            ("alpha_deg", r.flow.alpha.to_degrees()),
+            ("beta_deg", r.flow.beta.to_degrees()),
+            ("pb/2V", r.rates[0]),
+            ("qc/2V", r.rates[1]),
+            ("rb/2V", r.rates[2]),
+            ("CL", c.lift),
+            ("CD", c.drag + cdo),
+            ("CDi", c.drag),
+            ("CDff", r.solution.trefftz.drag),
+            ("CY", c.side - cdo * r.flow.beta.sin()),
+            ("Cl", c.roll),
+            ("Cm", c.pitch),
+            ("Cn", c.yaw),
+            ("iterations", r.iterations as f64),
+        ]);
+        for (name, deflection) in &r.flow.controls {
+            fields.push((format!("{name}_deg"), deflection.to_degrees()));
+        }
+        let mut object = json(&fields);
+        object.insert_str(1, &format!("\"name\": {:?}, ", case.name));
+        out.push(object);
+    }
+    Ok(format!("[{}]", out.join(", ")))
 }
 
 /// AVL's strip table (its `FS`): each strip's surface, leading-edge y and z, chord and area (in

@@ -73,6 +73,16 @@ pub enum PanelError {
     /// A surface motion does not fit its lattice (another panel layout, or a bad interval).
     #[error("surface motion: {0}")]
     Motion(&'static str),
+    /// An AVL run case whose constraints the Newton iteration could not meet.
+    #[error("run case {case} ({name}) did not converge in {steps} Newton steps: its constraints may have no solution")]
+    NoRunSolution {
+        /// The case's number.
+        case: usize,
+        /// Its name.
+        name: String,
+        /// The steps taken.
+        steps: usize,
+    },
     /// A model's cache was left poisoned by a panic in another thread.
     #[error("{0} was poisoned by a panic in another thread")]
     Poisoned(&'static str),

@@ -30,6 +30,7 @@
 pub use nalgebra;
 
 pub mod avl_names;
+pub mod avl_run;
 pub mod biot_savart;
 pub mod error;
 pub mod flight;

@@ -163,3 +163,84 @@ fn strip_loads_are_avls() {
         assert!(near(ours.cm, r[10], 0.02, 0.002), "{what}: cm {} against {}", ours.cm, r[10]);
     }
 }
+
+/// AVL's solution of a run case: its name, α and β (deg), CL, and each control (deg).
+type AvlRunSolution = (String, f64, f64, f64, Vec<(String, f64)>);
+
+/// AVL's solutions of a run file's cases.
+fn avl_run_solutions(name: &str) -> Vec<AvlRunSolution> {
+    let text = std::fs::read_to_string(folder().join(format!("{name}_run.txt"))).unwrap();
+    let mut out = Vec::new();
+    for block in text.split("Vortex Lattice Output -- Total Forces").skip(1) {
+        let value = |key: &str| {
+            block
+                .split_whitespace()
+                .collect::<Vec<_>>()
+                .windows(3)
+                .find(|w| w[0] == key && w[1] == "=")
+                .and_then(|w| w[2].parse::<f64>().ok())
+                .unwrap()
+        };
+        let case = block.lines().find_map(|l| l.trim().strip_prefix("Run case:")).unwrap().trim().to_string();
+        let controls = block
+            .lines()
+            .filter_map(|l| {
+                let (n, v) = l.split_once('=')?;
+                let n = n.trim();
+                (!n.contains(' ') && !n.is_empty() && l.starts_with("   ") && !l.contains("tot"))
+                    .then(|| Some((n.to_string(), v.trim().parse::<f64>().ok()?)))
+                    .flatten()
+            })
+            .collect();
+        out.push((case, value("Alpha"), value("Beta"), value("CLtot"), controls));
+    }
+    out
+}
+
+/// AVL's run cases of its sample files (`NAME.run`, solved by AVL into `NAME_run.txt`), solved here
+/// about each case's centre of gravity, case by case: CL within 0.5 %, and α, β and every control
+/// within the file's bound, degrees. Where the bound is AVL's own 0.02° the file agrees as the
+/// run-case work asks; the wider bounds are regression checks recorded from this code (vanilla at
+/// large sideslip; supra0's 1.5 % higher lift; bd, bd2 and supra have a body, not modelled here).
+#[test]
+fn run_cases_are_avls() {
+    let bounds = [
+        ("plane", 0.02, 0.02),
+        ("supergee", 0.02, 0.02),
+        ("test", 0.02, 0.02),
+        ("ttest", 0.02, 0.02),
+        ("vanilla", 0.15, 0.15),
+        ("supra0", 0.06, 0.02),
+        ("bd", 0.06, 0.5),
+        ("bd2", 0.06, 0.25),
+        ("supra", 0.09, 0.3),
+    ];
+    for (name, angle, control) in bounds {
+        let geometry = AvlGeometry::read(&folder().join(format!("{name}.avl"))).unwrap();
+        let text = std::fs::read_to_string(folder().join(format!("{name}.run"))).unwrap();
+        let cases = morph_geometry::parse_run_cases(&text).unwrap();
+        let avl = avl_run_solutions(name);
+        assert_eq!(cases.len(), avl.len(), "{name}");
+        for (case, (case_name, alpha, beta, cl, controls)) in cases.iter().zip(&avl) {
+            let ours = morph_panel::avl_run::solve_avl_run_case(&geometry, case)
+                .unwrap_or_else(|e| panic!("{name} {case_name}: {e}"));
+            let what = format!("{name} case {} ({case_name})", case.number);
+            let c = ours.solution.total.coefficients.lift;
+            assert!((c - cl).abs() <= 0.005 * cl.abs().max(0.01), "{what}: CL {c} against {cl}");
+            assert!(
+                (ours.flow.alpha.to_degrees() - alpha).abs() <= angle,
+                "{what}: α {} against {alpha}",
+                ours.flow.alpha.to_degrees()
+            );
+            assert!(
+                (ours.flow.beta.to_degrees() - beta).abs() <= angle,
+                "{what}: β {} against {beta}",
+                ours.flow.beta.to_degrees()
+            );
+            for (control_name, value) in controls {
+                let o = ours.flow.controls.get(control_name).copied().unwrap_or(0.0).to_degrees();
+                assert!((o - value).abs() <= control, "{what}: {control_name} {o} against {value}");
+            }
+        }
+    }
+}

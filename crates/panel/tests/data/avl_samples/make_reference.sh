@@ -30,3 +30,11 @@ done
 # AVL's strip table (FS) of vanilla.avl at α = 3°, for the strip loads.
 printf 'LOAD vanilla.avl\nOPER\nA A 3\nX\nFS\n\nQUIT\n' | timeout 60 "$AVL" > /tmp/avl_full.txt 2>&1 || true
 sed -n "/Surface and Strip Forces by surface/,/^ ------/p" /tmp/avl_full.txt | sed "$ d" > vanilla_strips_alpha3.txt
+# AVL's solution of every run case of every run file (CASE, then each case selected and executed).
+for run in *.run; do
+  name=${run%.run}
+  n=$(grep -c "Run case" "$run")
+  cmds="LOAD $name.avl\nCASE $run\nOPER\n"
+  for i in $(seq 1 "$n"); do cmds="$cmds$i\nX\n"; done
+  printf "${cmds}\nQUIT\n" | timeout 60 "$AVL" 2>/dev/null | sed -n "/Vortex Lattice Output -- Total Forces/,/^ ------/p" > "${name}_run.txt" || true
+done
