@@ -116,18 +116,7 @@ pub fn avl_chordwise(n: usize, p: f64) -> Result<ChordwisePoints> {
     if n == 0 {
         return Err(GeometryError::TooFew { name: "chordwise panels", min: 1, found: 0 });
     }
-    let [w0, w1, w2] = avl_weights(p);
-    let nf = n as f64;
-    let (d1, d2, d0) = (PI / (4.0 * nf + 2.0), 0.5 * PI / (4.0 * nf + 1.0), 1.0 / (4.0 * nf));
-    // Quarter-steps (edge, vortex, control) from the panel's first quarter-step index.
-    let blend = |i: usize, step: f64| {
-        let i = i as f64;
-        let uniform = (4.0 * i - 4.0 + step) * d0;
-        let cosine = 0.5 * (1.0 - ((4.0 * i - 3.0 + step) * d1).cos());
-        let sine =
-            if p >= 0.0 { 1.0 - ((4.0 * i - 3.0 + step) * d2).cos() } else { ((4.0 * i - 4.0 + step) * d2).sin() };
-        w0 * uniform + w1 * cosine + w2 * sine
-    };
+    let blend = |i: usize, step: f64| quarter_step(n, p, i, step);
     let mut edges: Vec<f64> = (1..=n).map(|i| blend(i, 0.0)).collect();
     edges[0] = 0.0;
     edges.push(1.0);
@@ -142,20 +131,19 @@ pub fn avl_chordwise(n: usize, p: f64) -> Result<ChordwisePoints> {
 /// panel's control point at quarter step $1 + 2\,\mathrm{CLAF}$ of the spacing's four, so 1 gives the
 /// usual three-quarter point (AVL's `CSPACER`).
 pub fn avl_control_points(n: usize, p: f64, claf: f64) -> Vec<f64> {
+    (1..=n).map(|i| quarter_step(n, p, i, 1.0 + 2.0 * claf)).collect()
+}
+
+/// The chordwise fraction `step` quarter steps into panel `i` (1-based) of `n` with AVL's spacing
+/// parameter `p`: the blend of uniform, cosine and sine spacings (AVL's `CSPACER`).
+fn quarter_step(n: usize, p: f64, i: usize, step: f64) -> f64 {
     let [w0, w1, w2] = avl_weights(p);
-    let nf = n as f64;
+    let (nf, i) = (n as f64, i as f64);
     let (d1, d2, d0) = (PI / (4.0 * nf + 2.0), 0.5 * PI / (4.0 * nf + 1.0), 1.0 / (4.0 * nf));
-    let step = 1.0 + 2.0 * claf;
-    (1..=n)
-        .map(|i| {
-            let i = i as f64;
-            let uniform = (4.0 * i - 4.0 + step) * d0;
-            let cosine = 0.5 * (1.0 - ((4.0 * i - 3.0 + step) * d1).cos());
-            let sine =
-                if p >= 0.0 { 1.0 - ((4.0 * i - 3.0 + step) * d2).cos() } else { ((4.0 * i - 4.0 + step) * d2).sin() };
-            w0 * uniform + w1 * cosine + w2 * sine
-        })
-        .collect()
+    let uniform = (4.0 * i - 4.0 + step) * d0;
+    let cosine = 0.5 * (1.0 - ((4.0 * i - 3.0 + step) * d1).cos());
+    let sine = if p >= 0.0 { 1.0 - ((4.0 * i - 3.0 + step) * d2).cos() } else { ((4.0 * i - 4.0 + step) * d2).sin() };
+    w0 * uniform + w1 * cosine + w2 * sine
 }
 
 /// AVL's spanwise points for `n` strips and spacing parameter `p`: `2n + 1` fractions
