@@ -163,23 +163,7 @@ impl AvlMass {
             }
             rows.push(row);
         }
-        let total: f64 = rows.iter().map(|r| r[0]).sum();
-        if rows.is_empty() || !(total > 0.0) {
-            return Err(GeometryError::AvlMass {
-                line: 0,
-                message: format!("the total mass is {total}, not positive"),
-            });
-        }
-        let moment = rows.iter().fold(Vector3::zeros(), |s, r| s + r[0] * Vector3::new(r[1], r[2], r[3]));
-        let cg = moment / total;
-        // Each item's own inertia plus its mass about the total centre of gravity.
-        let mut inertia = Matrix3::zeros();
-        for r in &rows {
-            let d = Vector3::new(r[1], r[2], r[3]) - cg;
-            let own = Matrix3::new(r[4], -r[7], -r[8], -r[7], r[5], -r[9], -r[8], -r[9], r[6]);
-            inertia += own + r[0] * (Matrix3::identity() * d.norm_squared() - d * d.transpose());
-        }
-        let inertia = onto_the_triangle(inertia, &mut warnings)?;
+        let (total, cg, inertia) = totals(&rows, &mut warnings)?;
         // A unit line without a name names itself: its SI factor is its value.
         let si = |[value, name]: [f64; 2]| if name.is_nan() { value } else { name };
         let (l_si, m_si, t_si) = (si(unit_l), si(unit_m), si(unit_t));
@@ -200,6 +184,25 @@ impl AvlMass {
     pub fn cg_in_file_units(&self) -> Vector3<f64> {
         self.cg / self.length_unit
     }
+}
+
+/// The total mass, the centre of gravity and the inertia about it (each item's own plus its mass
+/// about the total centre of gravity, raised onto the triangle bound where it is just past it),
+/// in the file's units.
+fn totals(rows: &[[f64; 10]], warnings: &mut Vec<(usize, String)>) -> Result<(f64, Vector3<f64>, Matrix3<f64>)> {
+    let total: f64 = rows.iter().map(|r| r[0]).sum();
+    if rows.is_empty() || !(total > 0.0) {
+        return Err(GeometryError::AvlMass { line: 0, message: format!("the total mass is {total}, not positive") });
+    }
+    let moment = rows.iter().fold(Vector3::zeros(), |s, r| s + r[0] * Vector3::new(r[1], r[2], r[3]));
+    let cg = moment / total;
+    let mut inertia = Matrix3::zeros();
+    for r in rows {
+        let d = Vector3::new(r[1], r[2], r[3]) - cg;
+        let own = Matrix3::new(r[4], -r[7], -r[8], -r[7], r[5], -r[9], -r[8], -r[9], r[6]);
+        inertia += own + r[0] * (Matrix3::identity() * d.norm_squared() - d * d.transpose());
+    }
+    Ok((total, cg, onto_the_triangle(inertia, warnings)?))
 }
 
 /// The total tensor, its two smaller principal moments raised onto the triangle bound where the
