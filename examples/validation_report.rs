@@ -293,7 +293,7 @@ fn avl_tables() -> Result<()> {
             model.len()
         );
         println!("| quantity | AVL | ours | difference |\n|---|---|---|---|");
-        for (name, value) in avl_quantities(&s, &d) {
+        for (name, value) in avl_quantities(&s, &d, flow.alpha) {
             let Some(&(_, reference)) = avl.iter().find(|(k, _)| *k == name) else { continue };
             let difference = if reference.abs() < 0.4 {
                 format!("{:+.1e}", value - reference)

@@ -2,7 +2,7 @@
 //! listings), for comparing with AVL: totals (`CLtot`, `CDtot`, `CYtot`, `Cl'tot`, `Cmtot`,
 //! `Cn'tot`), the Trefftz plane (`CLff`, `CDff`, `CYff`, `e`), the derivatives `CLa` … `Cnr` (the
 //! force or moment, then the variable a, b, p, q, r) and, for control `k` (1-based), `CLd<k>` …
-//! `Cnd<k>` and `CDffd<k>` **per degree**, as AVL prints them; `Xnp`.
+//! `Cnd<k>` and `CDffd<k>` **per degree**, their moments in body axes, as AVL prints them; `Xnp`.
 
 use crate::error::Result;
 use crate::flow::FlowCondition;
@@ -10,8 +10,11 @@ use crate::loads::{Coefficients, StabilityDerivatives};
 use crate::vortex_lattice::{VlmOptions, VlmSolution, VortexLattice};
 use morph_geometry::{read_avl_print, AvlGeometry};
 
-/// Every quantity of an AVL print, from a solution and its derivatives.
-pub fn avl_quantities(s: &VlmSolution, d: &StabilityDerivatives) -> Vec<(String, f64)> {
+/// Every quantity of an AVL print, from a solution and its derivatives at angle of attack `alpha`
+/// (rad). AVL prints the control columns' rolling and yawing moments in body axes, even in its
+/// stability-axis listing (its `ST` and `SB` give the same control columns): they are turned
+/// here from the stability axes the derivatives are in.
+pub fn avl_quantities(s: &VlmSolution, d: &StabilityDerivatives, alpha: f64) -> Vec<(String, f64)> {
     let c = s.total.coefficients;
     let mut v: Vec<(String, f64)> = [
         ("CLtot", c.lift),
@@ -33,8 +36,14 @@ pub fn avl_quantities(s: &VlmSolution, d: &StabilityDerivatives) -> Vec<(String,
         v.extend(five(&column).map(|(name, x)| (format!("{name}{suffix}"), x)));
     }
     let per_degree = std::f64::consts::PI / 180.0;
+    let (sa, ca) = alpha.sin_cos();
     for (k, (_, control)) in d.controls.iter().enumerate() {
-        v.extend(five(control).map(|(name, x)| (format!("{name}d{}", k + 1), x * per_degree)));
+        let body = Coefficients {
+            roll: control.roll * ca - control.yaw * sa,
+            yaw: control.roll * sa + control.yaw * ca,
+            ..*control
+        };
+        v.extend(five(&body).map(|(name, x)| (format!("{name}d{}", k + 1), x * per_degree)));
         if let Some(drag) = d.control_trefftz_drag.get(k) {
             v.push((format!("CDffd{}", k + 1), drag * per_degree));
         }
@@ -104,7 +113,7 @@ pub fn is_longitudinal(name: &str) -> bool {
 pub fn against_avl_print(geometry: &AvlGeometry, print: &str, alpha: f64, beta: f64) -> Result<Agreement> {
     let model = VortexLattice::new(geometry.lattice()?, geometry.reference, VlmOptions::avl())?;
     let (s, d) = model.derivatives(&FlowCondition { beta, ..FlowCondition::new(1.0, alpha) })?;
-    let mut ours = avl_quantities(&s, &d);
+    let mut ours = avl_quantities(&s, &d, alpha);
     for (k, v) in &mut ours {
         match k.as_str() {
             "CDtot" => *v += geometry.cdp,

@@ -24,7 +24,7 @@ fn check(file: &str, alpha_deg: f64, beta_deg: f64) {
     assert_eq!(model.lattice().controls.iter().map(|c| c.name.clone()).collect::<Vec<_>>(), controls);
     let flow = FlowCondition { beta: beta_deg.to_radians(), ..FlowCondition::new(1.0, alpha_deg.to_radians()) };
     let (s, d) = model.derivatives(&flow).unwrap();
-    let mut ours = avl_quantities(&s, &d);
+    let mut ours = avl_quantities(&s, &d, flow.alpha);
     // AVL's CDind is the near-field drag of its CDtot (no profile drag in these files).
     ours.push(("CDind".into(), s.total.coefficients.drag));
     let mut failures = Vec::new();

@@ -67,7 +67,7 @@ const AGREEMENT: [(&str, usize, usize); 29] = [
     ("hershey", 83, 84),
     ("longwing", 12, 12),
     ("ow", 39, 71),
-    ("plane", 107, 108),
+    ("plane", 108, 108),
     ("sample", 72, 72),
     ("square", 72, 72),
     ("sub", 47, 96),
@@ -96,7 +96,7 @@ fn the_lattice_against_avl_on_its_samples() {
         compared += a.compared;
     }
     assert!(failures.is_empty(), "{failures:#?}");
-    assert_eq!((within, compared), (2427, 2603), "the totals of AGREEMENT");
+    assert_eq!((within, compared), (2428, 2603), "the totals of AGREEMENT");
 }
 
 /// `CLAF` moves each element's control point to 1/4 + CLAF/2 of its chord, as AVL does: on a wing
