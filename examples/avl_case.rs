@@ -37,7 +37,7 @@ use morph_dynamics::control::trim::{TrimBounds, TrimTarget};
 use morph_dynamics::dynamics::aero::AeroInput;
 use morph_dynamics::dynamics::morph::MorphState;
 use morph_dynamics::geometry::{parse_run_cases, AvlGeometry, AvlMass, SurfaceMesh};
-use morph_dynamics::panel::avl_names::five;
+use morph_dynamics::panel::avl_names::{five, with_avl_profile_drag};
 use morph_dynamics::panel::avl_run::solve_avl_run_case;
 use morph_dynamics::panel::flight::avl::{apparent_mass, avl_aircraft, ApparentMass, TRIM_ALPHA, TRIM_ELEVATOR};
 use morph_dynamics::panel::source_doublet::{PanelMethod, PanelOptions};
@@ -151,14 +151,14 @@ fn run() -> Result<String, String> {
     let (s, d) = model.derivatives(&flow).map_err(|e| e.to_string())?;
     let solve_ms = start.elapsed().as_secs_f64() * 1e3;
     let c = s.total.coefficients;
+    let with = with_avl_profile_drag(c, geometry.cdp, flow.beta);
     let mut fields = named(&[
         ("CL", c.lift),
-        ("CD", c.drag + geometry.cdp),
+        ("CD", with.drag),
         ("CDi", c.drag),
         ("CDp", geometry.cdp),
         ("CDff", s.trefftz.drag),
-        // AVL adds the file's CDp along the wind: its share along y is in CY.
-        ("CY", c.side - geometry.cdp * flow.beta.sin()),
+        ("CY", with.side),
         ("Cl", c.roll),
         ("Cm", c.pitch),
         ("Cn", c.yaw),
@@ -193,6 +193,7 @@ fn run_cases(geometry: &AvlGeometry, file: &std::path::Path, only: Option<usize>
         let r = solve_avl_run_case(geometry, case).map_err(|e| e.to_string())?;
         let c = r.solution.total.coefficients;
         let cdo = case.parameter("CDo").unwrap_or(geometry.cdp);
+        let with = with_avl_profile_drag(c, cdo, r.flow.beta);
         let mut fields = named(&[
             ("case", case.number as f64),
             ("alpha_deg", r.flow.alpha.to_degrees()),
@@ -201,10 +202,10 @@ fn run_cases(geometry: &AvlGeometry, file: &std::path::Path, only: Option<usize>
             ("qc/2V", r.rates[1]),
             ("rb/2V", r.rates[2]),
             ("CL", c.lift),
-            ("CD", c.drag + cdo),
+            ("CD", with.drag),
             ("CDi", c.drag),
             ("CDff", r.solution.trefftz.drag),
-            ("CY", c.side - cdo * r.flow.beta.sin()),
+            ("CY", with.side),
             ("Cl", c.roll),
             ("Cm", c.pitch),
             ("Cn", c.yaw),

@@ -114,13 +114,21 @@ pub fn against_avl_print(geometry: &AvlGeometry, print: &str, alpha: f64, beta: 
     let model = VortexLattice::new(geometry.lattice()?, geometry.reference, VlmOptions::avl())?;
     let (s, d) = model.derivatives(&FlowCondition { beta, ..FlowCondition::new(1.0, alpha) })?;
     let mut ours = avl_quantities(&s, &d, alpha);
+    let with = with_avl_profile_drag(s.total.coefficients, geometry.cdp, beta);
     for (k, v) in &mut ours {
         match k.as_str() {
-            "CDtot" => *v += geometry.cdp,
-            "CYtot" => *v -= geometry.cdp * beta.sin(),
+            "CDtot" => *v = with.drag,
+            "CYtot" => *v = with.side,
             _ => {}
         }
     }
     let (avl, _) = read_avl_print(print);
     Ok(compare_with_avl(&avl, &ours, geometry.y_symmetric))
+}
+
+/// The coefficients with a profile drag `cdp` as AVL adds its `CDp` (`aero.f`): the whole of it
+/// to `CDtot`, and along the wind to the body forces, so that `CYtot` gains −CDp sin β. (The
+/// flight model's own stability-axis sum takes CDp cos β along x: [`crate::flight::adapter`].)
+pub fn with_avl_profile_drag(c: Coefficients, cdp: f64, beta: f64) -> Coefficients {
+    Coefficients { drag: c.drag + cdp, side: c.side - cdp * beta.sin(), ..c }
 }
