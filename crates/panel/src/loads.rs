@@ -66,8 +66,8 @@ impl Coefficients {
 /// The stability axes at given angles, or their derivatives with respect to one angle: the
 /// directions of drag (stability x, aft), side force (y) and lift (stability z, up) in geometry
 /// axes, and the stability x and z axes in body axes for the moments. AVL's (its `aero.f`):
-/// $C_D = C_X\cos\alpha + C_Z\sin\alpha$, with no turn by β, so the three are orthogonal at any
-/// sideslip and a force is their weighted sum.
+/// $C_D = C_X\cos\alpha + C_Z\sin\alpha$, with no turn by β (so nothing here depends on β), the
+/// three orthogonal at any sideslip and a force their weighted sum.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Frame {
     drag: Vector3<f64>,
@@ -81,7 +81,7 @@ pub(crate) struct Frame {
 }
 
 impl Frame {
-    pub fn new(alpha: f64, _beta: f64) -> Self {
+    pub fn new(alpha: f64) -> Self {
         let (s, c) = alpha.sin_cos();
         Self {
             drag: Vector3::new(c, 0.0, s),
@@ -94,7 +94,7 @@ impl Frame {
     }
 
     /// d/dα of every direction.
-    pub fn d_alpha(alpha: f64, _beta: f64) -> Self {
+    pub fn d_alpha(alpha: f64) -> Self {
         let (sa, ca) = alpha.sin_cos();
         Self {
             drag: Vector3::new(-sa, 0.0, ca),
@@ -104,12 +104,6 @@ impl Frame {
             z_s: Vector3::new(-ca, 0.0, -sa),
             pitch: 0.0,
         }
-    }
-
-    /// d/dβ of every direction: none turns.
-    pub fn d_beta(_alpha: f64, _beta: f64) -> Self {
-        let zero = Vector3::zeros();
-        Self { drag: zero, lift: zero, side: zero, x_s: zero, z_s: zero, pitch: 0.0 }
     }
 
     /// d/dα of the wind direction ([`wind_direction`]).
@@ -168,7 +162,7 @@ impl Loads {
         Self {
             force,
             moment: m,
-            coefficients: Frame::new(flow.alpha, flow.beta).coefficients(&force, &moment, q, reference),
+            coefficients: Frame::new(flow.alpha).coefficients(&force, &moment, q, reference),
             body: [
                 f.x / qs,
                 f.y / qs,
@@ -238,7 +232,7 @@ pub fn trefftz_plane(strips: &[TrefftzStrip], flow: &FlowCondition, reference: &
         strips.iter().map(|s| s.circulation * Vector3::new(0.0, s.right.y - s.left.y, s.right.z - s.left.z)).sum();
     let force = flow.density * flow.freestream().cross(&span_vector);
     let q = flow.dynamic_pressure();
-    let mut c = Frame::new(flow.alpha, flow.beta).coefficients(&force, &Vector3::zeros(), q, reference);
+    let mut c = Frame::new(flow.alpha).coefficients(&force, &Vector3::zeros(), q, reference);
     c.drag = drag / (q * reference.area);
     c
 }

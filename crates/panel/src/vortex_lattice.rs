@@ -562,20 +562,19 @@ impl VortexLattice {
             Loads::new(f, m, flow, &self.reference)
         });
         let q = flow.dynamic_pressure();
-        let base = Frame::new(flow.alpha, flow.beta);
+        let base = Frame::new(flow.alpha);
         let derivatives = variables
             .iter()
             .enumerate()
             .map(|(c, &variable)| {
                 let (df, dm) = total_of(c + 1);
                 let d = base.coefficients(&df, &dm, q, &self.reference);
-                // The axes turn with α and β: the loads' own change of frame.
-                let turning = match variable {
-                    Variable::Alpha => Some(Frame::d_alpha(flow.alpha, flow.beta)),
-                    Variable::Beta => Some(Frame::d_beta(flow.alpha, flow.beta)),
-                    _ => None,
-                };
-                turning.map_or(d, |frame| d.plus(frame.coefficients(&force, &moment, q, &self.reference)))
+                // The stability axes turn with α (not with β): the loads' own change of frame.
+                if variable == Variable::Alpha {
+                    d.plus(Frame::d_alpha(flow.alpha).coefficients(&force, &moment, q, &self.reference))
+                } else {
+                    d
+                }
             })
             .collect();
         let gamma0: Vec<f64> = (0..n).map(|i| gamma[(i, 0)]).collect();
