@@ -41,7 +41,7 @@ use morph_dynamics::panel::avl_names::{five, with_avl_profile_drag};
 use morph_dynamics::panel::avl_run::solve_avl_run_case;
 use morph_dynamics::panel::flight::avl::{apparent_mass, avl_aircraft, ApparentMass, TRIM_ALPHA, TRIM_ELEVATOR};
 use morph_dynamics::panel::source_doublet::{PanelMethod, PanelOptions};
-use morph_dynamics::panel::{FlowCondition, ResolutionWarning, StabilityDerivatives, VlmOptions, VortexLattice};
+use morph_dynamics::panel::{avl_model, FlowCondition, ResolutionWarning, StabilityDerivatives, MAX_MACH};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -61,6 +61,7 @@ struct Arguments {
     strips: bool,
     run: Option<PathBuf>,
     case: Option<usize>,
+    mach: Option<f64>,
 }
 
 fn arguments() -> Result<Arguments, String> {
@@ -68,7 +69,7 @@ fn arguments() -> Result<Arguments, String> {
     let (mut file, mut alpha, mut beta, mut panel) = (None, 0.0, 0.0, false);
     let (mut mass, mut velocity, mut modes, mut apparent_mass, mut elevator) = (None, None, false, None, None);
     let mut strips = false;
-    let (mut run, mut case) = (None, None);
+    let (mut run, mut case, mut mach) = (None, None, None);
     while let Some(arg) = args.next() {
         let mut number = |name: &str| -> Result<f64, String> {
             args.next().and_then(|v| v.parse().ok()).ok_or_else(|| format!("{name} needs a number of degrees"))
@@ -80,6 +81,9 @@ fn arguments() -> Result<Arguments, String> {
             "--velocity" => {
                 let v = args.next().and_then(|v| v.parse::<f64>().ok()).ok_or("--velocity needs a number of m/s")?;
                 velocity = Some(v);
+            }
+            "--mach" => {
+                mach = Some(args.next().and_then(|v| v.parse::<f64>().ok()).ok_or("--mach needs a Mach number")?)
             }
             "--modes" => modes = true,
             "--strips" => strips = true,
@@ -120,12 +124,18 @@ fn arguments() -> Result<Arguments, String> {
         strips,
         run,
         case,
+        mach,
     })
 }
 
 fn run() -> Result<String, String> {
     let args = arguments()?;
-    let geometry = AvlGeometry::read(&args.file).map_err(|e| format!("{}: {e}", args.file.display()))?;
+    let mut geometry = AvlGeometry::read(&args.file).map_err(|e| format!("{}: {e}", args.file.display()))?;
+    // The case's Mach: `--mach`, else the file's (AVL 3.32's OPER starts at 0 whatever the file says).
+    geometry.mach = args.mach.unwrap_or(geometry.mach);
+    if !(0.0..=MAX_MACH).contains(&geometry.mach) {
+        return Err(format!("Mach {} is outside 0 … {MAX_MACH} (Prandtl–Glauert is subsonic)", geometry.mach));
+    }
     warn_of_the_file(&args.file, &geometry);
     if geometry.surfaces.is_empty() {
         return Err(format!(
@@ -145,8 +155,7 @@ fn run() -> Result<String, String> {
     if let (true, Some(file), Some(velocity)) = (args.modes, &args.mass, args.velocity) {
         return modes(&geometry, file, velocity, &args);
     }
-    let lattice = geometry.lattice().map_err(|e| e.to_string())?;
-    let model = VortexLattice::new(lattice, geometry.reference, VlmOptions::avl()).map_err(|e| e.to_string())?;
+    let model = avl_model(&geometry, geometry.reference, geometry.mach).map_err(|e| e.to_string())?;
     warn(&geometry, &model.resolution_warnings());
     let (s, d) = model.derivatives(&flow).map_err(|e| e.to_string())?;
     let solve_ms = start.elapsed().as_secs_f64() * 1e3;
@@ -165,6 +174,7 @@ fn run() -> Result<String, String> {
         ("CLff", s.trefftz.lift),
         ("CYff", s.trefftz.side),
         ("e", s.span_efficiency),
+        ("Mach", geometry.mach),
     ]);
     fields.extend(derivative_fields(&d));
     fields.push(("n_vortices".into(), model.len() as f64));
@@ -187,9 +197,6 @@ fn run_cases(geometry: &AvlGeometry, file: &std::path::Path, only: Option<usize>
     }
     let mut out = Vec::new();
     for case in cases.iter().filter(|c| only.is_none_or(|n| c.number == n)) {
-        if case.parameter("Mach").is_some_and(|m| m != 0.0) {
-            eprintln!("avl_case: warning: run case {}: its Mach is not modelled here", case.number);
-        }
         let r = solve_avl_run_case(geometry, case).map_err(|e| e.to_string())?;
         let c = r.solution.total.coefficients;
         let cdo = case.parameter("CDo").unwrap_or(geometry.cdp);
@@ -209,6 +216,7 @@ fn run_cases(geometry: &AvlGeometry, file: &std::path::Path, only: Option<usize>
             ("Cl", c.roll),
             ("Cm", c.pitch),
             ("Cn", c.yaw),
+            ("Mach", case.parameter("Mach").unwrap_or(geometry.mach)),
             ("iterations", r.iterations as f64),
         ]);
         for (name, deflection) in &r.flow.controls {
@@ -296,6 +304,9 @@ fn modes(geometry: &AvlGeometry, file: &std::path::Path, velocity: f64, args: &A
 
 /// The same case by the source–doublet panel method.
 fn panel(geometry: &AvlGeometry, flow: &FlowCondition, start: Instant) -> Result<String, String> {
+    if geometry.mach != 0.0 {
+        eprintln!("avl_case: warning: the panel method is incompressible: Mach {} is not applied", geometry.mach);
+    }
     let mesh = SurfaceMesh::closed(&geometry.surfaces, 50.0 * geometry.reference.span)
         .map_err(|e| format!("panel method: {e}"))?;
     let model = PanelMethod::new(mesh, geometry.reference, PanelOptions::default()).map_err(|e| e.to_string())?;
@@ -365,9 +376,6 @@ fn warn_of_the_file(file: &std::path::Path, geometry: &AvlGeometry) {
         if options.cdcl.iter().any(Option::is_some) {
             left_out.push(format!("CDCL on {s:?}"));
         }
-    }
-    if geometry.mach != 0.0 {
-        left_out.push(format!("Mach {}", geometry.mach));
     }
     if !left_out.is_empty() {
         eprintln!(

@@ -336,7 +336,7 @@ fn avl_samples() -> Result<()> {
         let mut a = morph_dynamics::panel::Agreement::default();
         for (alpha, beta) in [(3.0f64, 2.0f64), (6.0, -4.0)] {
             let print = std::fs::read_to_string(folder.join(format!("{name}_alpha{alpha}_beta{beta}.txt")))?;
-            a.add(morph_dynamics::panel::against_avl_print(&geometry, &print, alpha.to_radians(), beta.to_radians())?);
+            a.add(morph_dynamics::panel::against_avl_print(&geometry, &print)?);
         }
         within += a.within;
         compared += a.compared;

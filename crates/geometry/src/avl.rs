@@ -30,7 +30,9 @@ use std::path::Path;
 pub struct AvlGeometry {
     /// The title line.
     pub title: String,
-    /// Mach number (kept for reference; the solvers here are incompressible).
+    /// Mach number: the default of a case (AVL 3.32's own `OPER` starts at 0 whatever the file
+    /// says; its run cases and later versions take it), applied by the lattice's Prandtl–Glauert
+    /// correction.
     pub mach: f64,
     /// Reference area, chord, span and moment reference point.
     pub reference: Reference,

@@ -4,10 +4,11 @@
 //! force or moment, then the variable a, b, p, q, r) and, for control `k` (1-based), `CLd<k>` …
 //! `Cnd<k>` and `CDffd<k>` **per degree**, their moments in body axes, as AVL prints them; `Xnp`.
 
+use crate::avl_model::avl_model;
 use crate::error::Result;
 use crate::flow::FlowCondition;
 use crate::loads::{Coefficients, StabilityDerivatives};
-use crate::vortex_lattice::{VlmOptions, VlmSolution, VortexLattice};
+use crate::vortex_lattice::VlmSolution;
 use morph_geometry::{read_avl_print, AvlGeometry};
 
 /// Every quantity of an AVL print, from a solution and its derivatives at angle of attack `alpha`
@@ -107,11 +108,14 @@ pub fn is_longitudinal(name: &str) -> bool {
     (force && variable) || ["CLff", "CDff", "e", "Xnp"].contains(&name)
 }
 
-/// The lattice of an AVL file in AVL's placement and options ([`VlmOptions::avl`]) at α and β
-/// (rad), under AVL's names, with the file's `CDp` added as AVL adds it (to `CDtot`, and along
-/// the wind to the side force), beside AVL's own print of the same case.
-pub fn against_avl_print(geometry: &AvlGeometry, print: &str, alpha: f64, beta: f64) -> Result<Agreement> {
-    let model = VortexLattice::new(geometry.lattice()?, geometry.reference, VlmOptions::avl())?;
+/// The model of an AVL file ([`avl_model`]) at the α, β and Mach of AVL's own print of a case,
+/// under AVL's names, with the file's `CDp` added as AVL adds it (to `CDtot`, and along the wind
+/// to the side force), beside that print.
+pub fn against_avl_print(geometry: &AvlGeometry, print: &str) -> Result<Agreement> {
+    let (avl, _) = read_avl_print(print);
+    let given = |name: &str| avl.iter().find(|(n, _)| n == name).map_or(0.0, |(_, v)| *v);
+    let (alpha, beta) = (given("Alpha").to_radians(), given("Beta").to_radians());
+    let model = avl_model(geometry, geometry.reference, given("Mach"))?;
     let (s, d) = model.derivatives(&FlowCondition { beta, ..FlowCondition::new(1.0, alpha) })?;
     let mut ours = avl_quantities(&s, &d, alpha);
     let with = with_avl_profile_drag(s.total.coefficients, geometry.cdp, beta);
@@ -122,7 +126,6 @@ pub fn against_avl_print(geometry: &AvlGeometry, print: &str, alpha: f64, beta: 
             _ => {}
         }
     }
-    let (avl, _) = read_avl_print(print);
     Ok(compare_with_avl(&avl, &ours, geometry.y_symmetric))
 }
 

@@ -3,10 +3,11 @@
 //! own value, or a lift, side-force or moment coefficient), by Newton's method with the lattice's
 //! derivatives and its exact solve at each iterate.
 
+use crate::avl_model::avl_model;
 use crate::error::{PanelError, Result};
 use crate::flow::{stability_to_body, FlowCondition};
 use crate::loads::{Coefficients, StabilityDerivatives};
-use crate::vortex_lattice::{VlmOptions, VlmSolution, VortexLattice};
+use crate::vortex_lattice::{VlmSolution, VortexLattice};
 use morph_geometry::{AvlGeometry, Constraint, Reference, RunCase};
 use nalgebra::{DMatrix, DVector, Vector3};
 
@@ -28,7 +29,7 @@ pub struct RunSolution {
 /// The most Newton iterations before a case counts as having no solution.
 const MOST_ITERATIONS: usize = 40;
 
-/// Solves `case` for the AVL geometry `geometry`: its lattice in AVL's placement and options, about
+/// Solves `case` for the AVL geometry `geometry`: its model ([`avl_model`]) at the case's Mach, about
 /// the case's centre of gravity (`X_cg`, `Y_cg`, `Z_cg`, the file's lengths) where it gives one —
 /// AVL takes the moments of a run case about it — else the file's reference point.
 pub fn solve_avl_run_case(geometry: &AvlGeometry, case: &RunCase) -> Result<RunSolution> {
@@ -39,7 +40,7 @@ pub fn solve_avl_run_case(geometry: &AvlGeometry, case: &RunCase) -> Result<RunS
         case.parameter("Z_cg").unwrap_or(p.z),
     );
     let reference = Reference { point, ..geometry.reference };
-    let model = VortexLattice::new(geometry.lattice()?, reference, VlmOptions::avl())?;
+    let model = avl_model(geometry, reference, case.parameter("Mach").unwrap_or(geometry.mach))?;
     solve_run_case(&model, case)
 }
 

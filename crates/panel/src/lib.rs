@@ -29,6 +29,7 @@
 /// to get the matching version (a major version change of it is a breaking release of this crate).
 pub use nalgebra;
 
+pub mod avl_model;
 pub mod avl_names;
 pub mod avl_run;
 pub mod biot_savart;
@@ -45,6 +46,7 @@ pub mod surface_motion;
 pub mod unsteady;
 pub mod vortex_lattice;
 
+pub use avl_model::avl_model;
 pub use avl_names::{against_avl_print, avl_quantities, compare_with_avl, Agreement};
 pub use error::{PanelError, Result};
 pub use flow::FlowCondition;
@@ -52,4 +54,4 @@ pub use loads::{Coefficients, Loads, StabilityDerivatives};
 pub use resolution::ResolutionWarning;
 pub use source_doublet::{PanelMethod, PanelOptions, PanelSolution};
 pub use surface_motion::SurfaceMotion;
-pub use vortex_lattice::{StripLoad, VlmOptions, VlmSolution, VortexCore, VortexLattice};
+pub use vortex_lattice::{StripLoad, VlmOptions, VlmSolution, VortexCore, VortexLattice, MAX_MACH};

@@ -27,6 +27,10 @@
 //!
 //! Derivatives with respect to α, β, the rates and the controls come from one right-hand side each,
 //! solved with the same factorisation, and differentiate the near-field loads exactly.
+//!
+//! Compressibility ([`VlmOptions::mach`]) is Prandtl–Glauert as AVL applies it: every influence is
+//! evaluated in a space stretched by $1/\beta$ along body x, its x velocity scaled by $1/\beta$
+//! (Göthert's rule), and the loads are Kutta–Joukowski's with that velocity.
 
 use crate::error::{PanelError, Result};
 use crate::flow::{stability_to_body, FlowCondition};
@@ -82,7 +86,17 @@ pub struct VlmOptions {
     /// instead of a pass of the Biot–Savart kernel: for a model solved at many flows (in a
     /// simulation's loop), about five times faster a solve.
     pub store_force_influence: bool,
+    /// Freestream Mach number for the Prandtl–Glauert correction (0: incompressible). As AVL
+    /// applies it: every influence is evaluated with body-x lengths stretched by $1/\beta$,
+    /// $\beta = \sqrt{1-M^2}$, and its x velocity scaled by $1/\beta$; the loads are then
+    /// Kutta–Joukowski's with that velocity. At most [`MAX_MACH`], where AVL stops.
+    pub mach: f64,
 }
+
+/// The highest Mach number the Prandtl–Glauert lattice takes (AVL's limit, β ≈ 0.045). The
+/// correction is linear theory: well below it (above about 0.7, or wherever the flow on the
+/// wing turns sonic) the answers stop being physical, as AVL's do.
+pub const MAX_MACH: f64 = 0.999;
 
 impl Default for VlmOptions {
     /// The default core ([`VortexCore::DEFAULT`]), the symmetric split, and the leg forces.
@@ -93,6 +107,7 @@ impl Default for VlmOptions {
             leg_forces: true,
             memory_limit: DEFAULT_MEMORY_LIMIT,
             store_force_influence: false,
+            mach: 0.0,
         }
     }
 }
@@ -127,6 +142,32 @@ impl VlmOptions {
     pub fn with_core(self, core: VortexCore) -> Self {
         Self { core, ..self }
     }
+
+    /// These options at a Mach number ([`VlmOptions::mach`]).
+    pub fn with_mach(self, mach: f64) -> Self {
+        Self { mach, ..self }
+    }
+}
+
+/// The Prandtl–Glauert stretch of body x, $1/\sqrt{1-M^2}$, applied to lengths and to the x
+/// velocity alike.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Stretch(pub(crate) f64);
+
+impl Stretch {
+    /// The stretch at Mach `mach`, refused outside [0, [`MAX_MACH`]].
+    pub(crate) fn at(mach: f64) -> Result<Self> {
+        if !(0.0..=MAX_MACH).contains(&mach) {
+            return Err(PanelError::Flow { name: "Mach", value: mach, valid: "0 ≤ Mach ≤ 0.999" });
+        }
+        Ok(Self(1.0 / (1.0 - mach * mach).sqrt()))
+    }
+
+    /// A point, a velocity or a normal with its x component stretched.
+    #[inline]
+    pub(crate) fn apply(self, v: &Vector3<f64>) -> Vector3<f64> {
+        Vector3::new(v.x * self.0, v.y, v.z)
+    }
 }
 
 /// One strip's vortex geometry: the bound-segment ends of its rows on each edge, then its
@@ -137,6 +178,9 @@ struct StripVortices {
     first: usize,
     left: Vec<Vector3<f64>>,
     right: Vec<Vector3<f64>>,
+    /// `left` and `right` in the Prandtl–Glauert space the kernel works in.
+    kernel_left: Vec<Vector3<f64>>,
+    kernel_right: Vec<Vector3<f64>>,
     wake: bool,
     straight: bool,
     component: usize,
@@ -148,6 +192,7 @@ struct StripVortices {
 struct Horseshoes {
     strips: Vec<StripVortices>,
     trefftz_core: f64,
+    stretch: Stretch,
 }
 
 impl Horseshoes {
@@ -165,7 +210,8 @@ impl Horseshoes {
         // AVL softens the bound segments' end distances by the core. Within a component the core
         // is 10⁻⁴ of the vortex's span, so the softening changes no digit there and is skipped.
         let soft = s.core2[1] > s.core2[0] && components.iter().any(|&c| c != s.component);
-        let shape = kernel::StripShape { left: &s.left, right: &s.right, wake: s.wake, straight: s.straight };
+        let shape =
+            kernel::StripShape { left: &s.kernel_left, right: &s.kernel_right, wake: s.wake, straight: s.straight };
         kernel::strip(shape, targets, &cores, soft, scratch, tolerance)
     }
 
@@ -174,8 +220,11 @@ impl Horseshoes {
     /// contiguously, and checking that no control point lies on a bound segment.
     fn columns(&self, lattice: &Lattice, tolerance: f64, targets: &[usize]) -> Result<Mat<f64>> {
         let (m, n) = (targets.len(), lattice.len());
-        let points: Vec<Vector3<f64>> = targets.iter().map(|&j| lattice.panels[j].control_point).collect();
-        let normals: Vec<Vector3<f64>> = targets.iter().map(|&j| lattice.panels[j].normal).collect();
+        // In the stretched space the tangency condition reads v'·(S n) = (S v')·n.
+        let stretch = self.stretch;
+        let points: Vec<Vector3<f64>> =
+            targets.iter().map(|&j| stretch.apply(&lattice.panels[j].control_point)).collect();
+        let normals: Vec<Vector3<f64>> = targets.iter().map(|&j| stretch.apply(&lattice.panels[j].normal)).collect();
         let components: Vec<usize> = targets.iter().map(|&j| component_of(lattice, j)).collect();
         let blocks: Vec<Result<(usize, usize, Vec<f64>)>> = self
             .strips
@@ -349,6 +398,7 @@ impl VortexLattice {
         }
         // The influence matrix and its factorisation (the split needs no more).
         check_memory(lattice.len(), if options.store_force_influence { 5.0 } else { 2.0 }, options.memory_limit)?;
+        let stretch = Stretch::at(options.mach)?;
         let strips = lattice
             .strips
             .iter()
@@ -372,6 +422,8 @@ impl VortexLattice {
                 StripVortices {
                     first: s.panels.start,
                     straight,
+                    kernel_left: left.iter().map(|p| stretch.apply(p)).collect(),
+                    kernel_right: right.iter().map(|p| stretch.apply(p)).collect(),
                     left,
                     right,
                     wake: lattice.surfaces[s.surface].wake,
@@ -384,7 +436,7 @@ impl VortexLattice {
             VortexCore::Uniform(fraction) => fraction * reference.chord,
             VortexCore::Avl(_) => 0.0,
         };
-        let horseshoes = Horseshoes { strips, trefftz_core };
+        let horseshoes = Horseshoes { strips, trefftz_core, stretch };
         let system = horseshoes.factorise(&lattice, tolerance(&reference), options.use_symmetry)?;
         let mut model =
             Self { lattice, reference, horseshoes, system, leg_forces: options.leg_forces, force_influence: None };
@@ -736,6 +788,7 @@ impl VortexLattice {
         let panels = &self.lattice.panels;
         let mirror = self.mirror();
         let targets = self.force_targets();
+        let stretch = self.horseshoes.stretch;
         // Each horseshoe's strengths in every column, then (for a mirrored lattice) γ'ᵢ for the
         // images: the partner's strength, negated for a panel in the plane. Row-major, so the
         // accumulation below reads them contiguously.
@@ -787,7 +840,7 @@ impl VortexLattice {
         let evaluated: Vec<Vec<(usize, Velocities, Option<Velocities>)>> = chunks
             .par_iter()
             .map_init(Scratch::default, |scratch, chunk| {
-                let mids: Vec<Vector3<f64>> = chunk.iter().map(|&j| panels[j].force_point).collect();
+                let mids: Vec<Vector3<f64>> = chunk.iter().map(|&j| stretch.apply(&panels[j].force_point)).collect();
                 let wide = Wide::gather(&mids);
                 let components: Vec<usize> = chunk.iter().map(|&j| component_of(&self.lattice, j)).collect();
                 let lanes = gather_components(&components);
@@ -806,8 +859,8 @@ impl VortexLattice {
                     .iter()
                     .enumerate()
                     .map(|(lane, &j)| {
-                        let d = direct.iter().map(|w| w.lane(lane)).collect();
-                        let img: Velocities = image.iter().map(|w| w.lane(lane)).collect();
+                        let d = direct.iter().map(|w| stretch.apply(&w.lane(lane))).collect();
+                        let img: Velocities = image.iter().map(|w| stretch.apply(&w.lane(lane))).collect();
                         (j, d, image_of(j, &img))
                     })
                     .collect()
@@ -854,10 +907,11 @@ impl VortexLattice {
     fn force_influence(&self) -> Vec<Vector3<f64>> {
         let (n, panels) = (self.len(), &self.lattice.panels);
         let targets = self.force_targets();
+        let stretch = self.horseshoes.stretch;
         let blocks: Vec<Vec<Vector3<f64>>> = targets
             .par_chunks(LANES)
             .map_init(Scratch::default, |scratch, chunk| {
-                let mids: Vec<Vector3<f64>> = chunk.iter().map(|&j| panels[j].force_point).collect();
+                let mids: Vec<Vector3<f64>> = chunk.iter().map(|&j| stretch.apply(&panels[j].force_point)).collect();
                 let components: Vec<usize> = chunk.iter().map(|&j| component_of(&self.lattice, j)).collect();
                 let (wide, lanes) = (Wide::gather(&mids), gather_components(&components));
                 let mut block = vec![Vector3::zeros(); chunk.len() * n];
@@ -865,7 +919,7 @@ impl VortexLattice {
                     self.horseshoes.strip_wide(s, &wide, &lanes, scratch, None);
                     for (row, v) in scratch.out.iter().enumerate() {
                         for lane in 0..chunk.len() {
-                            block[lane * n + s.first + row] = v.lane(lane);
+                            block[lane * n + s.first + row] = stretch.apply(&v.lane(lane));
                         }
                     }
                 }

@@ -24,7 +24,7 @@ fn agreement(name: &str) -> Agreement {
     let mut total = Agreement::default();
     for (alpha, beta) in CONDITIONS {
         let print = std::fs::read_to_string(folder().join(format!("{name}_alpha{alpha}_beta{beta}.txt"))).unwrap();
-        total.add(against_avl_print(&geometry, &print, alpha.to_radians(), beta.to_radians()).unwrap());
+        total.add(against_avl_print(&geometry, &print).unwrap());
     }
     total
 }
@@ -97,6 +97,33 @@ fn the_lattice_against_avl_on_its_samples() {
     }
     assert!(failures.is_empty(), "{failures:#?}");
     assert_eq!((within, compared), (2428, 2603), "the totals of AGREEMENT");
+}
+
+/// Regression check: AVL's own prints at Mach 0.3 and 0.6 on the 737 and 0.5 on the square wing
+/// (`NAME_machM_alphaA_betaB.txt`, made by `make_reference.sh` through AVL's `MN`), quantities
+/// within 1 % or 0.002 of AVL's, recorded from this code, beside the same files at Mach 0
+/// (b737 113 of 132, square 72 of 72).
+const MACH_AGREEMENT: [(&str, &str, usize, usize); 3] =
+    [("b737", "0.3", 113, 132), ("b737", "0.6", 112, 132), ("square", "0.5", 72, 72)];
+
+#[test]
+fn prandtl_glauert_against_avl() {
+    let mut failures = Vec::new();
+    for (name, mach, recorded, count) in MACH_AGREEMENT {
+        let geometry = AvlGeometry::read(&folder().join(format!("{name}.avl"))).unwrap();
+        let mut a = Agreement::default();
+        for (alpha, beta) in CONDITIONS {
+            let file = folder().join(format!("{name}_mach{mach}_alpha{alpha}_beta{beta}.txt"));
+            a.add(against_avl_print(&geometry, &std::fs::read_to_string(file).unwrap()).unwrap());
+        }
+        if a.within < recorded || a.compared != count {
+            failures.push(format!(
+                "{name} at {mach}: {} of {} within, recorded {recorded} of {count}",
+                a.within, a.compared
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
 }
 
 /// `CLAF` moves each element's control point to 1/4 + CLAF/2 of its chord, as AVL does: on a wing

@@ -380,3 +380,48 @@ fn coarse_surfaces_are_reported() {
     let (fine, r) = flat_wing(5.0, 0.0, 6, 8, Spacing::Cosine);
     assert!(model(&[fine], r).resolution_warnings().is_empty());
 }
+
+/// Prandtl–Glauert as Göthert's rule: a planar wing at Mach M carries the circulation, and so the
+/// forces, of the same wing with its chords stretched by 1/β in incompressible flow (its induced
+/// velocity has no x part in its own plane, so the correction's scaling of u changes no force);
+/// the same forces act at x rather than x/β; per its own area the lift slope is then $C_{L\alpha}(M, A) = C_{L\alpha,0}(\beta A)/\beta$. Closed form,
+/// to 1e-10 on a rectangular wing of aspect ratio 6 at Mach 0.5, and the slope between the
+/// incompressible one and 1/β times it.
+#[test]
+fn prandtl_glauert_is_gotherts_stretched_wing() {
+    let (mach, aspect) = (0.5f64, 6.0);
+    let beta = (1.0 - mach * mach).sqrt();
+    let surface = |chord: f64| {
+        let p = MorphParameters::rectangular(aspect, chord, 0.12);
+        let mut s = LiftingSurface::new(p.wing("wing").unwrap(), 6, 12, Spacing::Cosine);
+        s.chord_spacing = Spacing::Uniform;
+        s
+    };
+    let reference = Reference { area: aspect, chord: 1.0, span: aspect, point: Vector3::zeros() };
+    let at = |chord: f64, mach: f64| {
+        let options = VlmOptions::default().with_mach(mach);
+        let model = VortexLattice::new(Lattice::new(&[surface(chord)]).unwrap(), reference, options).unwrap();
+        model.derivatives(&FlowCondition::new(30.0, 0.05)).unwrap()
+    };
+    let (compressible, d) = at(1.0, mach);
+    let (stretched, ds) = at(1.0 / beta, 0.0);
+    let c = compressible.total.coefficients;
+    assert_relative_eq!(c.lift, stretched.total.coefficients.lift, max_relative = 1e-10);
+    // The same forces at x/β: the moment about the leading edge is β times the stretched wing's.
+    assert_relative_eq!(c.pitch, beta * stretched.total.coefficients.pitch, max_relative = 1e-9);
+    assert_relative_eq!(compressible.trefftz.drag, stretched.trefftz.drag, max_relative = 1e-10);
+    assert_relative_eq!(d.alpha.lift, ds.alpha.lift, max_relative = 1e-10);
+    let incompressible = at(1.0, 0.0).1.alpha.lift;
+    assert!(d.alpha.lift > incompressible && d.alpha.lift < incompressible / beta, "{}", d.alpha.lift);
+}
+
+/// Mach numbers outside [0, 0.999] (AVL's limits) are refused.
+#[test]
+fn mach_outside_the_subsonic_range_is_refused() {
+    let (s, reference) = flat_wing(6.0, 0.0, 2, 4, Spacing::Cosine);
+    for mach in [-0.1, 1.0, 1.5, f64::NAN] {
+        let options = VlmOptions::default().with_mach(mach);
+        let e = VortexLattice::new(Lattice::new(std::slice::from_ref(&s)).unwrap(), reference, options);
+        assert!(matches!(e, Err(PanelError::Flow { name: "Mach", .. })), "{mach}");
+    }
+}

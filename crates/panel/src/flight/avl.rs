@@ -30,7 +30,7 @@
 use super::adapter;
 use crate::error::{PanelError, Result};
 use crate::flow::FlowCondition;
-use crate::vortex_lattice::{VlmOptions, VortexLattice};
+use crate::vortex_lattice::VortexLattice;
 use morph_dynamics_core::aero::{AeroInput, AeroLoads, AeroModel};
 use morph_dynamics_core::aircraft::{Aircraft, InertiaModel, Propulsion};
 use morph_dynamics_core::body::{Body, Motion, Part};
@@ -68,7 +68,7 @@ impl LatticeAero {
         .ok_or_else(|| PanelError::UnknownControl(elevator.unwrap_or("a control named elev…").to_string()))?
         .to_string();
         let reference = Reference { point: mass.cg_in_file_units(), ..geometry.reference };
-        let model = VortexLattice::new(lattice, reference, VlmOptions::avl())?;
+        let model = crate::avl_model::avl_model(geometry, reference, geometry.mach)?;
         let l = mass.length_unit;
         Ok(Self {
             model,

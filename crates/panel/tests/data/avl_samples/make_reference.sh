@@ -27,6 +27,27 @@ open(sys.argv[1], "w").write(text[start:end + 1])
 PY
   done
 done
+# The Prandtl–Glauert cases: the 737 at Mach 0.3 and 0.6 and the square wing at 0.5 (OPER's
+# parameter menu M, then MN), at both conditions.
+for mach_case in "b737 0.3" "b737 0.6" "square 0.5"; do
+  set -- $mach_case
+  name=$1 mach=$2
+  for case in "3 2" "6 -4"; do
+    set -- $case
+    out="${name}_mach${mach}_alpha${1}_beta${2}.txt"
+    printf 'LOAD %s.avl\nOPER\nM\nMN %s\n\nA A %s\nB B %s\nX\nST\n\nQUIT\n' "$name" "$mach" "$1" "$2" | timeout 60 "$AVL" > /tmp/avl_full.txt 2>&1 || true
+    python3 - "$out" <<'PY'
+import sys
+text = open("/tmp/avl_full.txt", errors="replace").read()
+start = text.rfind(" Vortex Lattice Output -- Total Forces")
+end = text.find("Neutral point", start)
+if start < 0 or end < 0:
+    sys.exit(f"no ST print for {sys.argv[1]}")
+end = text.find("\n", end)
+open(sys.argv[1], "w").write(text[start:end + 1])
+PY
+  done
+done
 # AVL's strip table (FS) of vanilla.avl at α = 3°, for the strip loads.
 printf 'LOAD vanilla.avl\nOPER\nA A 3\nX\nFS\n\nQUIT\n' | timeout 60 "$AVL" > /tmp/avl_full.txt 2>&1 || true
 sed -n "/Surface and Strip Forces by surface/,/^ ------/p" /tmp/avl_full.txt | sed "$ d" > vanilla_strips_alpha3.txt
