@@ -37,7 +37,7 @@ use morph_dynamics::control::trim::{TrimBounds, TrimTarget};
 use morph_dynamics::dynamics::aero::AeroInput;
 use morph_dynamics::dynamics::morph::MorphState;
 use morph_dynamics::geometry::{parse_run_cases, AvlGeometry, AvlMass, SurfaceMesh};
-use morph_dynamics::panel::avl_names::{five, with_avl_profile_drag};
+use morph_dynamics::panel::avl_names::{five, with_avl_profile_drag, with_avl_profile_drag_slope};
 use morph_dynamics::panel::avl_run::solve_avl_run_case;
 use morph_dynamics::panel::flight::avl::{apparent_mass, avl_aircraft, ApparentMass, TRIM_ALPHA, TRIM_ELEVATOR};
 use morph_dynamics::panel::source_doublet::{PanelMethod, PanelOptions};
@@ -139,9 +139,9 @@ fn run() -> Result<String, String> {
     warn_of_the_file(&args.file, &geometry);
     if geometry.surfaces.is_empty() {
         return Err(format!(
-            "{}: the file has no lifting surface, only bodies ({}), which this solver does not model",
+            "{}: the file has no lifting surface, only bodies ({}): a body alone is not solved here",
             args.file.display(),
-            geometry.bodies.join(", ")
+            geometry.bodies.iter().map(|b| b.name.as_str()).collect::<Vec<_>>().join(", ")
         ));
     }
     let start = Instant::now();
@@ -157,7 +157,8 @@ fn run() -> Result<String, String> {
     }
     let model = avl_model(&geometry, geometry.reference, geometry.mach).map_err(|e| e.to_string())?;
     warn(&geometry, &model.resolution_warnings());
-    let (s, d) = model.derivatives(&flow).map_err(|e| e.to_string())?;
+    let (s, mut d) = model.derivatives(&flow).map_err(|e| e.to_string())?;
+    with_avl_profile_drag_slope(&mut d, geometry.cdp, flow.beta);
     let solve_ms = start.elapsed().as_secs_f64() * 1e3;
     let c = s.total.coefficients;
     let with = with_avl_profile_drag(c, geometry.cdp, flow.beta);
@@ -180,6 +181,10 @@ fn run() -> Result<String, String> {
     fields.push(("n_vortices".into(), model.len() as f64));
     fields.push(("solve_ms".into(), solve_ms));
     let mut out = json(&fields);
+    if !geometry.bodies.is_empty() {
+        out.pop();
+        out.push_str(&format!(", \"bodies\": {}}}", body_table(&geometry, &s.bodies)));
+    }
     if args.strips {
         out.pop();
         out.push_str(&format!(", \"strips\": {}}}", strip_table(&geometry, &s.strips)));
@@ -227,6 +232,32 @@ fn run_cases(geometry: &AvlGeometry, file: &std::path::Path, only: Option<usize>
         out.push(object);
     }
     Ok(format!("[{}]", out.join(", ")))
+}
+
+/// Each body's share of the loads (AVL's `FB`): its name, length and volume (the file's lengths),
+/// and its CL, CD, CY and stability-axis Cl, Cm, Cn.
+fn body_table(geometry: &AvlGeometry, loads: &[morph_dynamics::panel::Loads]) -> String {
+    let rows: Vec<String> = geometry
+        .bodies
+        .iter()
+        .zip(loads)
+        .map(|(b, l)| {
+            let c = l.coefficients;
+            let mut fields = named(&[
+                ("length", b.length()),
+                ("volume", b.volume()),
+                ("CL", c.lift),
+                ("CD", c.drag),
+                ("CY", c.side),
+                ("Cl", c.roll),
+                ("Cm", c.pitch),
+                ("Cn", c.yaw),
+            ]);
+            fields.insert(0, ("name".into(), f64::NAN));
+            json(&fields).replacen("\"name\": null", &format!("\"name\": {:?}", b.name), 1)
+        })
+        .collect();
+    format!("[{}]", rows.join(", "))
 }
 
 /// AVL's strip table (its `FS`): each strip's surface, leading-edge y and z, chord and area (in
@@ -370,7 +401,7 @@ fn warn_of_the_file(file: &std::path::Path, geometry: &AvlGeometry) {
     for w in &geometry.warnings {
         eprintln!("avl_case: warning: {name}: {w}");
     }
-    let mut left_out: Vec<String> = geometry.bodies.iter().map(|b| format!("BODY {b:?}")).collect();
+    let mut left_out: Vec<String> = Vec::new();
     for (surface, options) in geometry.surfaces.iter().zip(&geometry.surface_options) {
         let s = &surface.wing.name;
         if options.cdcl.iter().any(Option::is_some) {

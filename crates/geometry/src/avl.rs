@@ -11,11 +11,12 @@
 //! know, or one out of place, is skipped with a warning ([`AvlGeometry::warnings`]); `CLAF` outside
 //! (0, 2) is set to 1 with a warning. `NOLOAD` and `NOALBE` set the surface's
 //! [`LiftingSurface::load`] and [`LiftingSurface::freestream_angles`], `CLAF` its sections'
-//! [`Section::claf`]; `CDCL` and `DESIGN` are kept ([`AvlSurfaceOptions`]); `BODY` blocks are read
-//! past and named ([`AvlGeometry::bodies`]). Angles in the file are degrees and are converted to
+//! [`Section::claf`]; `CDCL` and `DESIGN` are kept ([`AvlSurfaceOptions`]); `BODY` blocks become
+//! slender bodies from their `BFILE` shapes ([`AvlGeometry::bodies`]). Angles in the file are degrees and are converted to
 //! radians here; lengths keep the file's unit.
 
 use crate::airfoil::{Airfoil, CoordinateAirfoil};
+use crate::body::{BodyShape, SlenderBody};
 use crate::error::{GeometryError, Result};
 use crate::lattice::{Lattice, VortexPlacement};
 use crate::naca::Naca4;
@@ -45,8 +46,10 @@ pub struct AvlGeometry {
     pub surfaces: Vec<LiftingSurface>,
     /// What the file says of each surface beyond its geometry, in the order of `surfaces`.
     pub surface_options: Vec<AvlSurfaceOptions>,
-    /// The names of the file's `BODY` blocks (read past: no body model here).
-    pub bodies: Vec<String>,
+    /// The file's bodies (`BODY` with its `BFILE` shape), as source lines in AVL's placement
+    /// ([`SlenderBody::from_avl_shape`]), with their images where the file duplicates them
+    /// (`YDUPLICATE`, or `IYsym = 1`).
+    pub bodies: Vec<SlenderBody>,
     /// Lines AVL would also skip or correct, with why (an unknown keyword, a misplaced one, a
     /// `CLAF` outside (0, 2)): the reader returns them, a program prints them.
     pub warnings: Vec<AvlWarning>,
@@ -249,7 +252,7 @@ impl Parser<'_> {
                     surfaces.push(surface);
                     surface_options.push(options);
                 }
-                Some("BODY") => bodies.push(self.skip_body()?),
+                Some("BODY") => bodies.extend(self.body(line, mirror_all)?),
                 Some("EOF") => break,
                 _ => self.warn(line, format!("ignored (no surface or body is open): {text:?}")),
             }
@@ -271,16 +274,72 @@ impl Parser<'_> {
         })
     }
 
-    /// Reads past a body (its name, counts and keywords); returns its name.
-    fn skip_body(&mut self) -> Result<String> {
+    /// A `BODY` block: its name, `Nbody Bspace`, and `YDUPLICATE`, `SCALE`, `TRANSLATE` and
+    /// `BFILE` (the shape, which AVL requires); `BSEC` and `ANGLE`, which AVL 3.32 reads and does
+    /// not use, are skipped with a warning. The body and, where duplicated, its image.
+    fn body(&mut self, line: usize, mirror_all: bool) -> Result<Vec<SlenderBody>> {
         let (_, name) = self.next_line("the body name")?;
-        while let Some((_, text)) = self.lines.get(self.at) {
-            if matches!(keyword(text).as_deref(), Some("SURF" | "BODY")) {
+        let (counts_line, counts) = self.list("Nbody Bspace", 2)?;
+        let count = (counts[0] + 0.001).floor();
+        if !(2.0..1e5).contains(&count) {
+            return Err(error(counts_line, format!("Nbody {} must be a whole number of at least 2", counts[0])));
+        }
+        let (mut scale, mut translate, mut duplicate, mut shape) =
+            (Vector3::repeat(1.0), Vector3::zeros(), false, None);
+        while let Some((at, text)) = self.lines.get(self.at).cloned() {
+            let word = keyword(&text);
+            if matches!(word.as_deref(), Some("SURF" | "BODY" | "EOF")) {
                 break;
             }
             self.at += 1;
+            match word.as_deref() {
+                Some("YDUP") => {
+                    let (value_line, y) = self.list("Ydupl", 1)?;
+                    if y[0] != 0.0 {
+                        return Err(error(value_line, "YDUPLICATE about a plane other than y = 0 is not supported"));
+                    }
+                    duplicate = true;
+                }
+                Some("SCAL") => scale = vector(self.list("Xscale Yscale Zscale", 3)?.1),
+                Some("TRAN") => translate = vector(self.list("dX dY dZ", 3)?.1),
+                Some("BFIL") => {
+                    let (l, rest) = self.next_line("a body shape file name")?;
+                    let (file, range) = file_name(l, &rest)?;
+                    if !range.is_empty() {
+                        self.warn(
+                            l,
+                            "the X1 X2 range after a BFILE name is not used (AVL 3.32 does not use it either)",
+                        );
+                    }
+                    let path = self.folder.map_or_else(|| Path::new(&file).to_path_buf(), |f| f.join(&file));
+                    let text =
+                        std::fs::read_to_string(&path).map_err(|e| error(l, format!("{}: {e}", path.display())))?;
+                    shape = Some(BodyShape::parse(&text).map_err(|e| error(l, format!("{}: {e}", path.display())))?);
+                }
+                Some(w @ ("BSEC" | "ANGL")) => {
+                    let _ = self.next_line("the keyword's data")?;
+                    self.warn(at, format!("{w}… on a body is not used, as AVL 3.32 does not use it: skipped"));
+                }
+                _ => self.warn(at, format!("ignored (not a keyword AVL knows in a body): {text:?}")),
+            }
         }
-        Ok(name)
+        let shape = shape.ok_or_else(|| {
+            error(line, format!("BODY {name:?} has no BFILE: AVL takes a body's shape from a BFILE only"))
+        })?;
+        let body = SlenderBody::from_avl_shape(&name, &shape, count as usize, counts[1], scale, translate)
+            .map_err(|e| error(counts_line, e.to_string()))?;
+        let mut bodies = vec![body];
+        if duplicate || mirror_all {
+            let image = bodies[0].mirrored(if duplicate { "(YDUP)" } else { "(image)" });
+            if bodies[0].nodes.iter().all(|p| p.y.abs() < 1e-9 * (1.0 + bodies[0].length())) {
+                self.warn(
+                    line,
+                    format!("BODY {name:?} lies on y = 0 and is also imaged there: counted twice, as AVL counts it"),
+                );
+            }
+            bodies.push(image);
+        }
+        Ok(bodies)
     }
 
     fn surface(&mut self, line: usize, mirror_all: bool, index: usize) -> Result<(LiftingSurface, AvlSurfaceOptions)> {
@@ -381,7 +440,7 @@ impl Parser<'_> {
             }
             "AFIL" => {
                 let (l, rest) = self.next_line("an airfoil file name")?;
-                let file = file_name(l, &rest)?;
+                let (file, _) = file_name(l, &rest)?;
                 let path = self.folder.map_or_else(|| Path::new(&file).to_path_buf(), |f| f.join(&file));
                 let text = std::fs::read_to_string(&path).map_err(|e| error(l, format!("{}: {e}", path.display())))?;
                 let airfoil = CoordinateAirfoil::parse_dat(&text).map_err(|e| error(l, e.to_string()))?;
@@ -560,15 +619,18 @@ fn getflt(line: usize, text: &str, what: &str, most: usize, least: usize) -> Res
     Ok(values)
 }
 
-/// A file name as AVL reads it: in double quotes (spaces allowed), or the first word; an `X1 X2`
-/// range may follow (the whole chord is used here).
-fn file_name(line: usize, text: &str) -> Result<String> {
+/// A file name as AVL reads it, in double quotes (spaces allowed) or the first word, and what
+/// follows it on the line (an `X1 X2` range).
+fn file_name(line: usize, text: &str) -> Result<(String, String)> {
     match text.strip_prefix('"') {
         Some(rest) => rest
             .split_once('"')
-            .map(|(name, _)| name.to_string())
+            .map(|(name, after)| (name.to_string(), after.trim().to_string()))
             .ok_or_else(|| error(line, format!("bad quotes in the file name {text:?}"))),
-        None => Ok(text.split_whitespace().next().unwrap_or_default().to_string()),
+        None => {
+            let (name, after) = text.split_once(char::is_whitespace).unwrap_or((text, ""));
+            Ok((name.to_string(), after.trim().to_string()))
+        }
     }
 }
 
@@ -576,6 +638,23 @@ fn file_name(line: usize, text: &str) -> Result<String> {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    /// A folder holding the test plane's body shape `fuse.dat` (a spindle), written once.
+    fn pod_folder() -> &'static Path {
+        static FOLDER: std::sync::OnceLock<std::path::PathBuf> = std::sync::OnceLock::new();
+        FOLDER.get_or_init(|| {
+            let folder = std::env::temp_dir().join(format!("morph_geometry_avl_{}", std::process::id()));
+            std::fs::create_dir_all(&folder).unwrap();
+            // Tail to nose over the top, then back along the bottom.
+            let point = |i: i32| {
+                let x = 2.0 * f64::from(i.abs()) / 20.0;
+                format!("{x} {}\n", 0.2f64.copysign(f64::from(i)) * (std::f64::consts::PI * x / 2.0).sin())
+            };
+            let text: String = std::iter::once("pod\n".to_string()).chain((-20..=20).rev().map(point)).collect();
+            std::fs::write(folder.join("fuse.dat"), text).unwrap();
+            folder
+        })
+    }
 
     const PLANE: &str = "Test plane\n#Mach\n0.0\n0 0 0.0\n4.0 1.0 4.0 ! Sref Cref Bref\n0.25 0 0\n0.01\n\
 SURFACE\nWing\n8 1.0 12 -2.0\nYDUPLICATE\n0.0\nANGLE\n2.0\nSECTION\n0 0 0 1 0\nNACA\n2412\n\
@@ -585,7 +664,7 @@ SURFACE\nFin\n4 1.0\nSECTION\n3 0 0 0.5 0 3 1.0\nSECTION\n3.2 0 0.8 0.4 0 \n";
 
     #[test]
     fn reads_header_surfaces_and_controls() {
-        let g = AvlGeometry::parse(PLANE, None).unwrap();
+        let g = AvlGeometry::parse(PLANE, Some(pod_folder())).unwrap();
         assert_eq!(g.title, "Test plane");
         assert_relative_eq!(g.reference.area, 4.0);
         assert_relative_eq!(g.reference.point.x, 0.25);
@@ -607,20 +686,20 @@ SURFACE\nFin\n4 1.0\nSECTION\n3 0 0 0.5 0 3 1.0\nSECTION\n3.2 0 0.8 0.4 0 \n";
     #[test]
     fn errors_name_the_line() {
         let broken = PLANE.replace("0 2 0 1 0", "0 2 zero 1 0");
-        match AvlGeometry::parse(&broken, None) {
+        match AvlGeometry::parse(&broken, Some(pod_folder())) {
             Err(GeometryError::Avl { line, .. }) => assert_eq!(line, 22),
             other => panic!("{other:?}"),
         }
         // A keyword AVL does not know is skipped with a warning naming its line, as AVL does.
         let unknown = PLANE.replace("NOWAKE", "").replace("ANGLE\n2.0", "FROBNICATE");
-        let g = AvlGeometry::parse(&unknown, None).unwrap();
+        let g = AvlGeometry::parse(&unknown, Some(pod_folder())).unwrap();
         assert_eq!(g.warnings.len(), 1, "{:?}", g.warnings);
         assert_eq!(g.warnings[0].line, 13);
         assert!(g.warnings[0].message.contains("FROBNICATE"));
-        assert!(AvlGeometry::parse("title\n0\n", None).is_err());
-        assert!(AvlGeometry::parse(&PLANE.replace("0 0 0.0\n4.0", "0 1 0.0\n4.0"), None).is_err());
+        assert!(AvlGeometry::parse("title\n0\n", Some(pod_folder())).is_err());
+        assert!(AvlGeometry::parse(&PLANE.replace("0 0 0.0\n4.0", "0 1 0.0\n4.0"), Some(pod_folder())).is_err());
         // IYsym = 1 with a YDUPLICATE surface: refused, naming the surface and the line.
-        match AvlGeometry::parse(&PLANE.replace("0 0 0.0\n4.0", "1 0 0.0\n4.0"), None) {
+        match AvlGeometry::parse(&PLANE.replace("0 0 0.0\n4.0", "1 0 0.0\n4.0"), Some(pod_folder())) {
             Err(GeometryError::Avl { line: 11, message }) => assert!(message.contains("\"Wing\""), "{message}"),
             other => panic!("{other:?}"),
         }
@@ -634,7 +713,7 @@ SURFACE\nFin\n4 1.0\nSECTION\n3 0 0 0.5 0 3 1.0\nSECTION\n3.2 0 0.8 0.4 0 \n";
             "CONTROL\naileron 1.0 0.75 0 0 0 -1\nBODY",
             "CONTROL\naileron 1.0 0.75 0 0 0 -1\nSECTION\n0 1 0 1 0\nBODY",
         );
-        match AvlGeometry::parse(&text, None) {
+        match AvlGeometry::parse(&text, Some(pod_folder())) {
             Err(GeometryError::Avl { line: 22, message }) => {
                 assert!(message.contains("\"Wing\"") && message.contains("out of spanwise order"), "{message}")
             }
@@ -643,7 +722,7 @@ SURFACE\nFin\n4 1.0\nSECTION\n3 0 0 0.5 0 3 1.0\nSECTION\n3.2 0 0.8 0.4 0 \n";
         // A section at its neighbour's spanwise station (zero-width strips, a non-finite Trefftz
         // plane) is refused on its own line.
         let same = PLANE.replace("SECTION\n0 2 0 1 0", "SECTION\n0.5 0 0 1 0");
-        match AvlGeometry::parse(&same, None) {
+        match AvlGeometry::parse(&same, Some(pod_folder())) {
             Err(GeometryError::Avl { line: 22, message }) => {
                 assert!(message.contains("same spanwise station"), "{message}")
             }
@@ -651,7 +730,7 @@ SURFACE\nFin\n4 1.0\nSECTION\n3 0 0 0.5 0 3 1.0\nSECTION\n3.2 0 0.8 0.4 0 \n";
         }
         // The same sections in order are a wing.
         let ordered = text.replace("SECTION\n0 2 0 1 0", "SECTION\n0 0.5 0 1 0");
-        assert!(AvlGeometry::parse(&ordered, None).is_ok());
+        assert!(AvlGeometry::parse(&ordered, Some(pod_folder())).is_ok());
     }
 
     /// What AVL's readers accept: words after the numbers of a header line, commas between
@@ -672,21 +751,23 @@ SURFACE\nFin\n4 1.0\nSECTION\n3 0 0 0.5 0 3 1.0\nSECTION\n3.2 0 0.8 0.4 0 \n";
                 "CONTROL\naileron 1.0 0.75 0 0 0 -1\nBODY",
                 "CONTROL\naileron 1.0 0.75 0 0 0\nCLAF\n3.0\nEND\nBODY",
             );
-        let g = AvlGeometry::parse(&text, None).unwrap();
+        let g = AvlGeometry::parse(&text, Some(pod_folder())).unwrap();
         assert_relative_eq!(g.reference.span, 4.0);
         let o = &g.surface_options[0];
         assert!(!o.load && !o.freestream_angles && !o.is_default());
         assert_eq!(o.claf, [1.1, 1.0]);
         assert_eq!(o.designs[0], [("twist1".to_string(), 0.5)]);
         assert_relative_eq!(g.surfaces[0].wing.sections()[1].controls[0].duplicate_sign, 1.0);
-        assert_eq!(g.bodies, ["Fuse"]);
+        assert_eq!(g.bodies.len(), 1);
+        assert_eq!(g.bodies[0].name, "Fuse");
+        assert_eq!(g.bodies[0].nodes.len(), 12);
         let lines: Vec<usize> = g.warnings.iter().map(|w| w.line).collect();
         assert_eq!(lines.len(), 2, "{:?}", g.warnings);
         assert!(g.warnings[0].message.contains("CLAF 3") && g.warnings[1].message.contains("END"), "{:?}", g.warnings);
-        assert_eq!(file_name(1, "\"my foil.dat\" 0 1").unwrap(), "my foil.dat");
+        assert_eq!(file_name(1, "\"my foil.dat\" 0 1").unwrap(), ("my foil.dat".to_string(), "0 1".to_string()));
         assert!(file_name(1, "\"broken").is_err());
         // Too few numbers, or a word among the numbers AVL reads, is still an error on its line.
         let short = PLANE.replace("0.25 0 0\n", "0.25 zero 0\n");
-        assert!(matches!(AvlGeometry::parse(&short, None), Err(GeometryError::Avl { line: 6, .. })));
+        assert!(matches!(AvlGeometry::parse(&short, Some(pod_folder())), Err(GeometryError::Avl { line: 6, .. })));
     }
 }

@@ -146,23 +146,30 @@ fn quarter_step(n: usize, p: f64, i: usize, step: f64) -> f64 {
     w0 * uniform + w1 * cosine + w2 * sine
 }
 
-/// AVL's spanwise points for `n` strips and spacing parameter `p`: `2n + 1` fractions
-/// $f_k = w_u s + w_c \frac12(1-\cos\pi s) + w_s (1-\cos\frac{\pi s}{2})$ ($p \ge 0$; $\sin\frac{\pi s}{2}$ for
-/// $p < 0$) with $s = k/2n$. The even points bound the strips; each odd point is its strip's
-/// control station (AVL's `SPACER`).
+/// AVL's spanwise points for `n` strips and spacing parameter `p`: the `2n + 1` points of
+/// [`avl_spacer`]. The even points bound the strips; each odd point is its strip's control
+/// station.
 pub fn avl_spanwise(n: usize, p: f64) -> Result<Vec<f64>> {
     if n == 0 {
         return Err(GeometryError::TooFew { name: "spanwise strips", min: 1, found: 0 });
     }
+    Ok(avl_spacer(2 * n + 1, p))
+}
+
+/// AVL's `SPACER`: `points` fractions from 0 to 1,
+/// $f_k = w_u s + w_c \frac12(1-\cos\pi s) + w_s (1-\cos\frac{\pi s}{2})$ ($p \ge 0$; $\sin\frac{\pi s}{2}$ for
+/// $p < 0$) with $s = k/(\text{points}-1)$ and the weights of [`avl_weights`] (a body's nodes, a
+/// surface's strip edges). At least two points.
+pub fn avl_spacer(points: usize, p: f64) -> Vec<f64> {
     let [w0, w1, w2] = avl_weights(p);
-    let m = 2 * n;
-    Ok((0..=m)
+    let m = points.max(2) - 1;
+    (0..=m)
         .map(|k| {
             let s = k as f64 / m as f64;
             let sine = if p >= 0.0 { 1.0 - (0.5 * PI * s).cos() } else { (0.5 * PI * s).sin() };
             w0 * s + w1 * 0.5 * (1.0 - (PI * s).cos()) + w2 * sine
         })
-        .collect())
+        .collect()
 }
 
 #[cfg(test)]

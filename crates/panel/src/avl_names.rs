@@ -116,7 +116,8 @@ pub fn against_avl_print(geometry: &AvlGeometry, print: &str) -> Result<Agreemen
     let given = |name: &str| avl.iter().find(|(n, _)| n == name).map_or(0.0, |(_, v)| *v);
     let (alpha, beta) = (given("Alpha").to_radians(), given("Beta").to_radians());
     let model = avl_model(geometry, geometry.reference, given("Mach"))?;
-    let (s, d) = model.derivatives(&FlowCondition { beta, ..FlowCondition::new(1.0, alpha) })?;
+    let (s, mut d) = model.derivatives(&FlowCondition { beta, ..FlowCondition::new(1.0, alpha) })?;
+    with_avl_profile_drag_slope(&mut d, geometry.cdp, beta);
     let mut ours = avl_quantities(&s, &d, alpha);
     let with = with_avl_profile_drag(s.total.coefficients, geometry.cdp, beta);
     for (k, v) in &mut ours {
@@ -134,4 +135,10 @@ pub fn against_avl_print(geometry: &AvlGeometry, print: &str) -> Result<Agreemen
 /// flight model's own stability-axis sum takes CDp cos β along x: [`crate::flight::adapter`].)
 pub fn with_avl_profile_drag(c: Coefficients, cdp: f64, beta: f64) -> Coefficients {
     Coefficients { drag: c.drag + cdp, side: c.side - cdp * beta.sin(), ..c }
+}
+
+/// The derivatives with the profile drag `cdp` as AVL adds it: the side force's share
+/// −CDp sin β gives $C_{Yeta}$ its −CDp cos β (AVL's `CYTOT_U`); the rest do not move.
+pub fn with_avl_profile_drag_slope(d: &mut StabilityDerivatives, cdp: f64, beta: f64) {
+    d.beta.side -= cdp * beta.cos();
 }

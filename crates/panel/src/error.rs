@@ -26,6 +26,14 @@ pub enum PanelError {
         /// What is valid.
         valid: &'static str,
     },
+    /// A slender body that cannot be modelled.
+    #[error("body {name:?}: {reason}")]
+    Body {
+        /// The body's name.
+        name: String,
+        /// What is wrong.
+        reason: String,
+    },
     /// A control named in the flow condition does not exist.
     #[error("no control named {0:?} in the geometry")]
     UnknownControl(String),

@@ -33,6 +33,7 @@ pub mod avl_model;
 pub mod avl_names;
 pub mod avl_run;
 pub mod biot_savart;
+pub mod body;
 pub mod error;
 pub mod flight;
 pub mod flow;

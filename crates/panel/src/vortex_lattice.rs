@@ -32,6 +32,7 @@
 //! evaluated in a space stretched by $1/\beta$ along body x, its x velocity scaled by $1/\beta$
 //! (Göthert's rule), and the loads are Kutta–Joukowski's with that velocity.
 
+use crate::body::{Bodies, Influence};
 use crate::error::{PanelError, Result};
 use crate::flow::{stability_to_body, FlowCondition};
 use crate::kernel::{self, Scratch, Wide, LANES};
@@ -40,7 +41,7 @@ use crate::loads::{trefftz_drag, trefftz_plane, Coefficients, Frame, Loads, Stab
 use crate::surface_motion::SurfaceMotion;
 use faer::Mat;
 use morph_geometry::axes::flip;
-use morph_geometry::{Lattice, Reference};
+use morph_geometry::{Lattice, Reference, SlenderBody};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
@@ -339,6 +340,16 @@ pub struct VortexLattice {
     /// The velocity of every horseshoe at each force point of [`VortexLattice::force_targets`]
     /// (a target's horseshoes after another's), when the options keep it.
     force_influence: Option<Vec<Vector3<f64>>>,
+    /// Slender bodies beside the surfaces ([`VortexLattice::with_bodies`]).
+    bodies: Option<BodyInfluence>,
+}
+
+/// The bodies and their velocity per unit onset at every control point and force point.
+#[derive(Debug)]
+struct BodyInfluence {
+    bodies: Bodies,
+    control: Vec<Influence>,
+    force: Vec<Influence>,
 }
 
 /// The solution for one flow condition.
@@ -350,6 +361,8 @@ pub struct VlmSolution {
     pub total: Loads,
     /// Near-field loads on each surface.
     pub surfaces: Vec<Loads>,
+    /// Loads on each body ([`VortexLattice::with_bodies`]), in the totals.
+    pub bodies: Vec<Loads>,
     /// Loading of every strip.
     pub strips: Vec<StripLoad>,
     /// Far-field (Trefftz-plane) coefficients: lift and side force from the wake's circulation,
@@ -438,8 +451,15 @@ impl VortexLattice {
         };
         let horseshoes = Horseshoes { strips, trefftz_core, stretch };
         let system = horseshoes.factorise(&lattice, tolerance(&reference), options.use_symmetry)?;
-        let mut model =
-            Self { lattice, reference, horseshoes, system, leg_forces: options.leg_forces, force_influence: None };
+        let mut model = Self {
+            lattice,
+            reference,
+            horseshoes,
+            system,
+            leg_forces: options.leg_forces,
+            force_influence: None,
+            bodies: None,
+        };
         if options.store_force_influence {
             model.force_influence = Some(model.force_influence());
         }
@@ -449,6 +469,38 @@ impl VortexLattice {
     /// The lattice.
     pub fn lattice(&self) -> &Lattice {
         &self.lattice
+    }
+
+    /// This model with slender bodies beside its surfaces, as AVL models them ([`crate::body`]):
+    /// their velocity enters the surfaces' tangency condition and their bound vortices' forces,
+    /// and their own loads the totals and every derivative. Each body needs as many radii as
+    /// nodes, at least two nodes, finite coordinates and radii that are not negative.
+    pub fn with_bodies(mut self, bodies: &[SlenderBody]) -> Result<Self> {
+        for b in bodies {
+            let bad = |what: &str| Err(PanelError::Body { name: b.name.clone(), reason: what.to_string() });
+            if b.nodes.len() != b.radii.len() || b.nodes.len() < 2 {
+                return bad("needs at least two nodes and one radius a node");
+            }
+            if b.nodes.iter().flatten().any(|v| !v.is_finite()) || b.radii.iter().any(|r| !(r.is_finite() && *r >= 0.0))
+            {
+                return bad("a node is not finite or a radius is negative");
+            }
+        }
+        let bodies = Bodies::new(bodies, self.reference.point, self.horseshoes.stretch);
+        if bodies.is_empty() {
+            self.bodies = None;
+            return Ok(self);
+        }
+        let panels = &self.lattice.panels;
+        let control = panels.par_iter().map(|p| bodies.influence(&p.control_point)).collect();
+        let force = panels.par_iter().map(|p| bodies.influence(&p.force_point)).collect();
+        self.bodies = Some(BodyInfluence { bodies, control, force });
+        Ok(self)
+    }
+
+    /// The names of the bodies beside the surfaces, in the order of [`VlmSolution::bodies`].
+    pub fn body_names(&self) -> &[String] {
+        self.bodies.as_ref().map_or(&[], |b| &b.bodies.names)
     }
 
     /// The reference quantities.
@@ -595,6 +647,10 @@ impl VortexLattice {
             return Err(PanelError::NonFinite("circulation"));
         }
         let loads = self.horseshoe_loads(&onset, &gamma, variables, motion, flow.density);
+        let body_loads = self.bodies.as_ref().map_or_else(Vec::new, |b| {
+            let rates: Vec<Motion> = variables.iter().map(|&v| onset.motion(Some(v))).collect();
+            b.bodies.loads(&onset.motion(None), &rates, flow.density)
+        });
         let sum = |c: usize, range: std::ops::Range<usize>| {
             range.fold((Vector3::zeros(), Vector3::zeros()), |(f, m), i| (f + loads[i][c].0, m + loads[i][c].1))
         };
@@ -602,10 +658,11 @@ impl VortexLattice {
         let loaded: Vec<std::ops::Range<usize>> =
             self.lattice.surfaces.iter().filter(|s| s.load).map(|s| s.panels.clone()).collect();
         let total_of = |c: usize| {
-            loaded.iter().fold((Vector3::zeros(), Vector3::zeros()), |(f, m), r| {
+            let surfaces = loaded.iter().fold((Vector3::zeros(), Vector3::zeros()), |(f, m), r| {
                 let (df, dm) = sum(c, r.clone());
                 (f + df, m + dm)
-            })
+            });
+            body_loads.iter().fold(surfaces, |(f, m), b| (f + b[c].0, m + b[c].1))
         };
         let (force, moment) = total_of(0);
         let total = Loads::new(force, moment, flow, &self.reference);
@@ -647,6 +704,7 @@ impl VortexLattice {
             gamma: gamma0,
             total,
             surfaces: surfaces.collect(),
+            bodies: body_loads.iter().map(|b| Loads::new(b[0].0, b[0].1, flow, &self.reference)).collect(),
             strips,
             trefftz,
             span_efficiency: span_efficiency(&trefftz, aspect),
@@ -670,7 +728,11 @@ impl VortexLattice {
             // A surface that does not see the freestream's angles and rates (AVL's NOALBE) feels
             // only the induced flow (and its own motion).
             let sees = self.lattice.surfaces[panels[j].surface].freestream_angles;
-            let air = if sees { onset.relative(p, surface_velocity) } else { -surface_velocity };
+            // The bodies' velocity acts on every surface, NOALBE or not (as in AVL).
+            let body = |variable: Option<Variable>| {
+                self.bodies.as_ref().map_or(Vector3::zeros(), |b| b.control[j] * onset.motion(variable))
+            };
+            let air = body(None) + if sees { onset.relative(p, surface_velocity) } else { -surface_velocity };
             if c == 0 {
                 return -air.dot(&normals[j]);
             }
@@ -681,8 +743,10 @@ impl VortexLattice {
                     .filter(|cp| cp.panel == j)
                     .map(|cp| -air.dot(&(cp.gain * cp.axis.normalize().cross(&normals[j]))))
                     .sum(),
-                _ if !sees => 0.0,
-                v => -onset.rate(v, p).dot(&normals[j]),
+                v => {
+                    let rate = if sees { onset.rate(v, p) } else { Vector3::zeros() };
+                    -(rate + body(Some(v))).dot(&normals[j])
+                }
             }
         })
     }
@@ -704,7 +768,11 @@ impl VortexLattice {
             .map(|i| {
                 let p = &self.lattice.panels[i];
                 let (mid, l) = (p.force_point, p.bound[1] - p.bound[0]);
-                let v0 = onset.relative(&mid, motion.map_or(Vector3::zeros(), |m| m.force(i))) + induced[i][0];
+                let body = |variable: Option<Variable>| {
+                    self.bodies.as_ref().map_or(Vector3::zeros(), |b| b.force[i] * onset.motion(variable))
+                };
+                let v0 =
+                    onset.relative(&mid, motion.map_or(Vector3::zeros(), |m| m.force(i))) + induced[i][0] + body(None);
                 let legs = if self.leg_forces { self.leg_pieces(i, motion) } else { Vec::new() };
                 let mut out = Vec::with_capacity(1 + variables.len());
                 for c in 0..=variables.len() {
@@ -720,7 +788,7 @@ impl VortexLattice {
                         }
                     } else {
                         let variable = variables[c - 1];
-                        let dv = onset.rate(variable, &mid) + induced[i][c];
+                        let dv = onset.rate(variable, &mid) + induced[i][c] + body(Some(variable));
                         add(&mid, rho * (gamma[(i, c)] * v0.cross(&l) + gamma[(i, 0)] * dv.cross(&l)));
                         for (point, piece, velocity) in &legs {
                             let (v, dv) = (onset.relative(point, *velocity), onset.rate(variable, point));
@@ -1048,6 +1116,18 @@ impl Onset {
         self.freestream - self.rotation.cross(&(point - self.reference)) - velocity
     }
 
+    /// The freestream and the rotation (`None`), or their rates with respect to a variable.
+    fn motion(&self, variable: Option<Variable>) -> Motion {
+        let (v, w) = match variable {
+            None => (self.freestream, self.rotation),
+            Some(Variable::Alpha) => (self.freestream_rate[0], Vector3::zeros()),
+            Some(Variable::Beta) => (self.freestream_rate[1], Vector3::zeros()),
+            Some(Variable::Rate(axis)) => (Vector3::zeros(), self.unit_rotation[axis]),
+            Some(Variable::Control(_)) => (Vector3::zeros(), Vector3::zeros()),
+        };
+        Motion::from_column_slice(&[v.x, v.y, v.z, w.x, w.y, w.z])
+    }
+
     /// The rate of the onset flow at a point with respect to a variable.
     #[inline]
     fn rate(&self, variable: Variable, point: &Vector3<f64>) -> Vector3<f64> {
@@ -1059,6 +1139,9 @@ impl Onset {
         }
     }
 }
+
+/// The freestream and the rotation, stacked (geometry axes).
+type Motion = nalgebra::SMatrix<f64, 6, 1>;
 
 /// A flow variable to differentiate with respect to.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -3,7 +3,7 @@
 //!
 //! Every file reads. Every quantity AVL prints at α = 3°, β = 2° and at α = 6°, β = −4° is compared
 //! with the lattice in AVL's placement, within 1 % of AVL's value or 0.002 absolute where
-//! |AVL| < 0.2. What AVL models and this solver does not yet (bodies, `CDCL`) moves some files' numbers: the counts of quantities within the tolerance per file are
+//! |AVL| < 0.2. What AVL models and this solver does not yet (`CDCL`; the 737's `NOWAKE` plates) moves some files' numbers: the counts of quantities within the tolerance per file are
 //! **regression checks** recorded from this code (`AGREEMENT`), so that a change that loses
 //! agreement fails, and one that gains it is recorded here and in `docs/validation.md`.
 
@@ -52,12 +52,12 @@ fn every_sample_file_reads() {
 /// Regression check: quantities within 1 % (or 0.002 below 0.2) of AVL per file, of those
 /// compared, recorded from this code. `supraf` is a body alone (no lattice).
 const AGREEMENT: [(&str, usize, usize); 29] = [
-    ("al", 94, 96),
-    ("allegro", 94, 96),
+    ("al", 96, 96),
+    ("allegro", 96, 96),
     ("asond", 108, 108),
     ("b737", 113, 132),
-    ("bd", 89, 96),
-    ("bd2", 89, 96),
+    ("bd", 96, 96),
+    ("bd2", 96, 96),
     ("d81", 128, 132),
     ("d81t", 128, 132),
     ("ellip", 36, 40),
@@ -70,10 +70,10 @@ const AGREEMENT: [(&str, usize, usize); 29] = [
     ("plane", 108, 108),
     ("sample", 72, 72),
     ("square", 72, 72),
-    ("sub", 47, 96),
-    ("supergee", 118, 120),
-    ("supra", 111, 120),
-    ("supra0", 117, 120),
+    ("sub", 96, 96),
+    ("supergee", 120, 120),
+    ("supra", 119, 120),
+    ("supra0", 119, 120),
     ("test", 120, 120),
     ("testcd", 6, 22),
     ("testdes", 8, 22),
@@ -89,6 +89,10 @@ fn the_lattice_against_avl_on_its_samples() {
     let (mut within, mut compared) = (0, 0);
     for (name, recorded, count) in AGREEMENT {
         let a = agreement(name);
+        // `PROBE=1` prints each file's count and what lies outside (for recording a gain).
+        if std::env::var("PROBE").is_ok() {
+            eprintln!("{name}: {} of {}: {:?}", a.within, a.compared, a.outside);
+        }
         if a.within < recorded || a.compared != count {
             failures.push(format!("{name}: {} of {} within, recorded {recorded} of {count}", a.within, a.compared));
         }
@@ -96,7 +100,7 @@ fn the_lattice_against_avl_on_its_samples() {
         compared += a.compared;
     }
     assert!(failures.is_empty(), "{failures:#?}");
-    assert_eq!((within, compared), (2428, 2603), "the totals of AGREEMENT");
+    assert_eq!((within, compared), (2507, 2603), "the totals of AGREEMENT");
 }
 
 /// Regression check: AVL's own prints at Mach 0.3 and 0.6 on the 737 and 0.5 on the square wing
@@ -228,7 +232,8 @@ fn avl_run_solutions(name: &str) -> Vec<AvlRunSolution> {
 /// about each case's centre of gravity, case by case: CL within 0.5 %, and α, β and every control
 /// within the file's bound, degrees. Where the bound is AVL's own 0.02° the file agrees as the
 /// run-case work asks; the wider bounds are regression checks recorded from this code (vanilla at
-/// large sideslip; supra0's 1.5 % higher lift; bd, bd2 and supra have a body, not modelled here).
+/// large sideslip; supra0's and supra's 1.5 % higher lift; bd's elevator in its steepest banked
+/// turns, 0.28° at 60° of bank).
 #[test]
 fn run_cases_are_avls() {
     let bounds = [
@@ -238,9 +243,9 @@ fn run_cases_are_avls() {
         ("ttest", 0.02, 0.02),
         ("vanilla", 0.15, 0.15),
         ("supra0", 0.06, 0.02),
-        ("bd", 0.06, 0.5),
-        ("bd2", 0.06, 0.25),
-        ("supra", 0.09, 0.3),
+        ("bd", 0.02, 0.3),
+        ("bd2", 0.02, 0.06),
+        ("supra", 0.06, 0.01),
     ];
     for (name, angle, control) in bounds {
         let geometry = AvlGeometry::read(&folder().join(format!("{name}.avl"))).unwrap();

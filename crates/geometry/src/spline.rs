@@ -1,0 +1,186 @@
+//! Cubic splines of a curve's coordinates in its arc length, as a coordinate file's shape is
+//! interpolated (AVL and XFoil spline airfoil and body files so).
+
+/// A cubic spline $y(s)$ through knots $(s_i, y_i)$ with $C^2$ continuity and a zero third derivative
+/// on the first and last intervals (each end interval a parabola, the end condition AVL and XFoil
+/// use for coordinate files).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Spline {
+    s: Vec<f64>,
+    y: Vec<f64>,
+    slope: Vec<f64>,
+}
+
+impl Spline {
+    /// The spline through the knots; `s` strictly increasing, at least two knots.
+    pub fn new(s: &[f64], y: &[f64]) -> Option<Self> {
+        let n = s.len();
+        if n < 2 || y.len() != n || s.windows(2).any(|w| !(w[1] > w[0])) || y.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        let h: Vec<f64> = s.windows(2).map(|w| w[1] - w[0]).collect();
+        let m: Vec<f64> = (0..n - 1).map(|i| (y[i + 1] - y[i]) / h[i]).collect();
+        if n == 2 {
+            return Some(Self { s: s.to_vec(), y: y.to_vec(), slope: vec![m[0]; 2] });
+        }
+        // Tridiagonal system for the knot slopes: rows (lower, diagonal, upper, right-hand side).
+        let mut rows = Vec::with_capacity(n);
+        rows.push((0.0, 1.0, 1.0, 2.0 * m[0]));
+        for i in 1..n - 1 {
+            rows.push((h[i], 2.0 * (h[i - 1] + h[i]), h[i - 1], 3.0 * (h[i] * m[i - 1] + h[i - 1] * m[i])));
+        }
+        rows.push((1.0, 1.0, 0.0, 2.0 * m[n - 2]));
+        // Thomas algorithm.
+        let (mut c, mut d) = (vec![0.0; n], vec![0.0; n]);
+        for i in 0..n {
+            let (a, b, u, r) = rows[i];
+            let (cp, dp) = if i == 0 { (0.0, 0.0) } else { (c[i - 1], d[i - 1]) };
+            let pivot = b - a * cp;
+            if pivot.abs() < 1e-300 {
+                return None;
+            }
+            c[i] = u / pivot;
+            d[i] = (r - a * dp) / pivot;
+        }
+        let mut slope = vec![0.0; n];
+        slope[n - 1] = d[n - 1];
+        for i in (0..n - 1).rev() {
+            slope[i] = d[i] - c[i] * slope[i + 1];
+        }
+        Some(Self { s: s.to_vec(), y: y.to_vec(), slope })
+    }
+
+    /// The value and the first and second derivatives at `s` (extrapolated beyond the ends by the
+    /// end intervals' cubics).
+    pub fn eval(&self, s: f64) -> [f64; 3] {
+        let k = self.s.partition_point(|&x| x <= s).clamp(1, self.s.len() - 1) - 1;
+        let h = self.s[k + 1] - self.s[k];
+        let t = (s - self.s[k]) / h;
+        let (y0, y1, d0, d1) = (self.y[k], self.y[k + 1], self.slope[k] * h, self.slope[k + 1] * h);
+        // Hermite basis and its derivatives in t.
+        let (t2, t3) = (t * t, t * t * t);
+        let value =
+            (2.0 * t3 - 3.0 * t2 + 1.0) * y0 + (t3 - 2.0 * t2 + t) * d0 + (-2.0 * t3 + 3.0 * t2) * y1 + (t3 - t2) * d1;
+        let first = (6.0 * t2 - 6.0 * t) * y0
+            + (3.0 * t2 - 4.0 * t + 1.0) * d0
+            + (-6.0 * t2 + 6.0 * t) * y1
+            + (3.0 * t2 - 2.0 * t) * d1;
+        let second = (12.0 * t - 6.0) * y0 + (6.0 * t - 4.0) * d0 + (-12.0 * t + 6.0) * y1 + (6.0 * t - 2.0) * d1;
+        [value, first / h, second / (h * h)]
+    }
+}
+
+/// A plane curve splined in its arc length (the chord-line polygon's length, as AVL's `SCALC`):
+/// $x(s)$ and $y(s)$.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ArcSpline {
+    /// The knots' arc lengths.
+    pub s: Vec<f64>,
+    /// $x(s)$.
+    pub x: Spline,
+    /// $y(s)$.
+    pub y: Spline,
+}
+
+impl ArcSpline {
+    /// The curve through `points` in order; repeated consecutive points are dropped. `None` for
+    /// fewer than two distinct points or a non-finite coordinate.
+    pub fn new(points: &[[f64; 2]]) -> Option<Self> {
+        let mut kept: Vec<[f64; 2]> = Vec::with_capacity(points.len());
+        for p in points {
+            if !(p[0].is_finite() && p[1].is_finite()) {
+                return None;
+            }
+            if kept.last().is_none_or(|q: &[f64; 2]| (p[0] - q[0]).hypot(p[1] - q[1]) > 0.0) {
+                kept.push(*p);
+            }
+        }
+        let mut s = vec![0.0];
+        for w in kept.windows(2) {
+            s.push(s[s.len() - 1] + (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]));
+        }
+        let xs: Vec<f64> = kept.iter().map(|p| p[0]).collect();
+        let ys: Vec<f64> = kept.iter().map(|p| p[1]).collect();
+        Some(Self { x: Spline::new(&s, &xs)?, y: Spline::new(&s, &ys)?, s })
+    }
+
+    /// The arc length where x is least (the leading edge or the nose): the zero of $x'(s)$ by
+    /// bisection in the intervals beside the leftmost knot.
+    pub fn leftmost(&self) -> f64 {
+        let k = (0..self.s.len()).min_by(|&a, &b| self.x.eval(self.s[a])[0].total_cmp(&self.x.eval(self.s[b])[0]));
+        let k = k.unwrap_or(0);
+        let (mut a, mut b) = (self.s[k.saturating_sub(1)], self.s[(k + 1).min(self.s.len() - 1)]);
+        let slope = |s: f64| self.x.eval(s)[1];
+        if slope(a) > 0.0 || slope(b) < 0.0 {
+            return self.s[k];
+        }
+        for _ in 0..100 {
+            let m = 0.5 * (a + b);
+            if slope(m) < 0.0 {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        0.5 * (a + b)
+    }
+
+    /// The arc length in `[from, to]` where $x(s) = x$, by bisection (the branch taken as monotone
+    /// in x); the nearer end where x lies beyond the branch.
+    pub fn at_x(&self, x: f64, from: f64, to: f64) -> f64 {
+        let f = |s: f64| self.x.eval(s)[0] - x;
+        let (fa, fb) = (f(from), f(to));
+        if fa * fb > 0.0 {
+            return if fa.abs() < fb.abs() { from } else { to };
+        }
+        let (mut a, mut b, mut fa) = (from, to, fa);
+        for _ in 0..100 {
+            let m = 0.5 * (a + b);
+            let fm = f(m);
+            if fa * fm <= 0.0 {
+                b = m;
+            } else {
+                (a, fa) = (m, fm);
+            }
+        }
+        0.5 * (a + b)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    /// A cubic whose third derivative vanishes near the ends is not reproduced, but a parabola
+    /// (zero third derivative everywhere) is, exactly.
+    #[test]
+    fn reproduces_a_parabola() {
+        let s: Vec<f64> = (0..7).map(|i| f64::from(i).powf(1.3)).collect();
+        let y: Vec<f64> = s.iter().map(|s| 1.0 - 2.0 * s + 0.5 * s * s).collect();
+        let spline = Spline::new(&s, &y).unwrap();
+        for t in [0.0, 0.3, 1.7, 4.2, 6.0] {
+            let [v, d, dd] = spline.eval(t);
+            assert_relative_eq!(v, 1.0 - 2.0 * t + 0.5 * t * t, epsilon = 1e-12);
+            assert_relative_eq!(d, -2.0 + t, epsilon = 1e-11);
+            assert_relative_eq!(dd, 1.0, epsilon = 1e-10);
+        }
+    }
+
+    /// A circle's leftmost point and the arc lengths of its x stations.
+    #[test]
+    fn finds_a_circles_nose() {
+        let points: Vec<[f64; 2]> = (0..=40)
+            .map(|i| {
+                // From the tail (2, 0) over the top to the nose (0, 0) and back below.
+                let t = 2.0 * std::f64::consts::PI * f64::from(i) / 40.0;
+                [1.0 + t.cos(), t.sin()]
+            })
+            .collect();
+        let c = ArcSpline::new(&points).unwrap();
+        let nose = c.leftmost();
+        assert_relative_eq!(c.x.eval(nose)[0], 0.0, epsilon = 1e-5);
+        let s = c.at_x(1.0, 0.0, nose);
+        assert_relative_eq!(c.y.eval(s)[0].abs(), 1.0, epsilon = 1e-4);
+    }
+}
