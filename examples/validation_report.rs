@@ -307,42 +307,57 @@ fn avl_tables() -> Result<()> {
 }
 
 /// AVL's 30 sample files: per file, the quantities AVL prints at α = 3°, β = 2° and α = 6°,
-/// β = −4° that the lattice gives within 1 % (0.002 below 0.2), and what the file asks for that
-/// is not modelled here (`crates/panel/tests/avl_samples.rs` holds the same counts).
+/// β = −4° (the half models at β = 0) that the lattice gives within 1 % (0.002 below 0.2), and
+/// what of AVL's model the file uses; then AVL's prints at other Mach numbers
+/// (`crates/panel/tests/avl_samples.rs` holds the same counts).
 fn avl_samples() -> Result<()> {
     let folder = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("crates/panel/tests/data/avl_samples");
     let mut names: Vec<String> = std::fs::read_dir(&folder)?
         .filter_map(|e| e.ok()?.file_name().to_str()?.strip_suffix(".avl").map(str::to_string))
         .collect();
     names.sort();
-    println!("\n| sample file | within 1 % or 0.002 | compared | not modelled here |\n|---|---|---|---|");
+    let agreement = |geometry: &AvlGeometry, prints: &[String]| -> Result<morph_dynamics::panel::Agreement> {
+        let mut a = morph_dynamics::panel::Agreement::default();
+        for print in prints {
+            a.add(morph_dynamics::panel::against_avl_print(geometry, &std::fs::read_to_string(folder.join(print))?)?);
+        }
+        Ok(a)
+    };
+    println!("\n| sample file | within 1 % or 0.002 | compared | uses |\n|---|---|---|---|");
     let (mut within, mut compared) = (0, 0);
     for name in names {
         let geometry = AvlGeometry::read(&folder.join(format!("{name}.avl")))?;
-        let mut missing: Vec<String> = geometry.bodies.iter().map(|_| "BODY".to_string()).collect();
-        for o in &geometry.surface_options {
-            if o.cdcl.iter().any(Option::is_some) {
-                missing.push("CDCL".into());
-            }
+        let mut uses: Vec<String> = Vec::new();
+        if !geometry.bodies.is_empty() {
+            uses.push("BODY".into());
         }
-        missing.dedup();
+        if geometry.surface_options.iter().any(|o| o.cdcl.iter().any(Option::is_some)) {
+            uses.push("CDCL".into());
+        }
         if geometry.y_symmetric {
-            missing.push("(IYsym = 1: longitudinal only)".into());
+            uses.push("IYsym = 1 (longitudinal, β = 0)".into());
         }
         if geometry.surfaces.is_empty() {
             println!("| {name} | — | — | a body alone |");
             continue;
         }
-        let mut a = morph_dynamics::panel::Agreement::default();
-        for (alpha, beta) in [(3.0f64, 2.0f64), (6.0, -4.0)] {
-            let print = std::fs::read_to_string(folder.join(format!("{name}_alpha{alpha}_beta{beta}.txt")))?;
-            a.add(morph_dynamics::panel::against_avl_print(&geometry, &print)?);
-        }
+        let conditions: [(f64, f64); 2] =
+            if geometry.y_symmetric { [(3.0, 0.0), (6.0, 0.0)] } else { [(3.0, 2.0), (6.0, -4.0)] };
+        let prints: Vec<String> = conditions.iter().map(|(a, b)| format!("{name}_alpha{a}_beta{b}.txt")).collect();
+        let a = agreement(&geometry, &prints)?;
         within += a.within;
         compared += a.compared;
-        let missing = if missing.is_empty() { "—".to_string() } else { missing.join(", ") };
-        println!("| {name} | {} | {} | {missing} |", a.within, a.compared);
+        let uses = if uses.is_empty() { "—".to_string() } else { uses.join(", ") };
+        println!("| {name} | {} | {} | {uses} |", a.within, a.compared);
     }
     println!("| all | {within} ({:.1} %) | {compared} | |", 100.0 * within as f64 / compared as f64);
+    println!("\n| sample file at Mach | within 1 % or 0.002 | compared |\n|---|---|---|");
+    for (name, mach) in [("b737", "0.3"), ("b737", "0.6"), ("square", "0.5")] {
+        let geometry = AvlGeometry::read(&folder.join(format!("{name}.avl")))?;
+        let prints: Vec<String> =
+            ["alpha3_beta2", "alpha6_beta-4"].iter().map(|c| format!("{name}_mach{mach}_{c}.txt")).collect();
+        let a = agreement(&geometry, &prints)?;
+        println!("| {name} at {mach} | {} | {} |", a.within, a.compared);
+    }
     Ok(())
 }

@@ -20,6 +20,7 @@ use crate::body::{BodyShape, SlenderBody};
 use crate::error::{GeometryError, Result};
 use crate::lattice::{Lattice, VortexPlacement};
 use crate::naca::Naca4;
+use crate::polar::Cdcl;
 use crate::spacing::Spacing;
 use crate::surface::{LiftingSurface, Reference, Spanwise};
 use crate::wing::{Layout, Section, SectionControl, Wing};
@@ -492,8 +493,12 @@ impl Parser<'_> {
                 };
             }
             "CDCL" => {
-                let (_, v) = self.list("CL1 CD1 CL2 CD2 CL3 CD3", 6)?;
-                block.options.cdcl[k] = Some([v[0], v[1], v[2], v[3], v[4], v[5]]);
+                let (l, v) = self.list("CL1 CD1 CL2 CD2 CL3 CD3", 6)?;
+                let values = [v[0], v[1], v[2], v[3], v[4], v[5]];
+                if Cdcl::from_points(values).is_none() {
+                    return Err(error(l, "the three CDCL lift coefficients must differ"));
+                }
+                block.options.cdcl[k] = Some(values);
             }
             _ => self.warn(line, format!("ignored: {text:?}")),
         }
@@ -540,8 +545,8 @@ impl SurfaceBlock {
         let sections: Vec<Section> = self
             .sections
             .into_iter()
-            .zip(&self.options.claf)
-            .map(|((s, _), claf)| Section { claf: *claf, ..s })
+            .zip(self.options.claf.iter().zip(&self.options.cdcl))
+            .map(|((s, _), (claf, cdcl))| Section { claf: *claf, polar: cdcl.and_then(Cdcl::from_points), ..s })
             .collect();
         let layout = if self.duplicate { Layout::Mirrored } else { Layout::Single };
         if self.duplicate && sections.iter().any(|s| s.leading_edge.y < -1e-12) {

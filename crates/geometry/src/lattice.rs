@@ -11,6 +11,7 @@
 //!   its control point at three quarters of its chord, midway across its strip.
 
 use crate::error::{GeometryError, Result};
+use crate::polar::Cdcl;
 use crate::surface::{chain_stations, lerp, station_curves, LiftingSurface};
 use crate::wing::{Chain, SectionFrame};
 use nalgebra::Vector3;
@@ -59,6 +60,8 @@ pub struct Strip {
     /// Fraction of the way across the strip, from its first edge, of its control station
     /// (½ on the mean surface; AVL's odd spanwise point otherwise).
     pub station: f64,
+    /// The strip's drag polar, interpolated between its sections' ([`Cdcl::between`]).
+    pub polar: Option<Cdcl>,
 }
 
 /// Where a lattice puts its vortices and control points (see the [module documentation](self)).
@@ -203,6 +206,11 @@ impl Lattice {
                     chord: (te - le).norm(),
                     width: d.y.hypot(d.z),
                     station: 0.5,
+                    polar: Cdcl::between(
+                        chain.sections[segment].polar.as_ref(),
+                        chain.sections[segment + 1].polar.as_ref(),
+                        eta_mid,
+                    ),
                 });
                 let intervals = (0..nc).map(|i| (panel0 + i, xi[i], xi[i + 1]));
                 mark_controls(&mut self.controls, &chain, segment, eta_mid, intervals);
@@ -265,6 +273,7 @@ impl Lattice {
                     chord: strip.chord,
                     width: strip.width,
                     station: strip.station,
+                    polar: strip.polar,
                 });
             }
             half_ranges.push((half_start, self.strips.len(), h == 1));

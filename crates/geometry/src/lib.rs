@@ -48,6 +48,7 @@ pub mod lattice;
 pub mod mesh;
 pub mod morph;
 pub mod naca;
+pub mod polar;
 pub mod spacing;
 pub mod spline;
 pub mod surface;
@@ -64,6 +65,7 @@ pub use lattice::{ControlGroup, ControlPanel, Lattice, LatticePanel, LatticeSurf
 pub use mesh::{MeshPanel, PanelGrid, PanelKind, SurfaceMesh, WakePanel};
 pub use morph::{MorphParameters, PivotingWing, TelescopingWing};
 pub use naca::{Naca4, TrailingEdge};
+pub use polar::Cdcl;
 pub use spacing::{avl_chordwise, avl_spacer, avl_spanwise, ChordwisePoints, Spacing};
 pub use surface::{Aircraft, LiftingSurface, Reference, Spanwise, MAX_PANELS};
 pub use vtk::VtkPolyData;

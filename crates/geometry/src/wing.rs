@@ -2,6 +2,7 @@
 
 use crate::airfoil::Airfoil;
 use crate::error::{finite, positive, GeometryError, Result};
+use crate::polar::Cdcl;
 use nalgebra::{Rotation3, Unit, Vector3};
 
 /// A control surface carried by a section; a segment carries it when both its end sections do.
@@ -36,6 +37,9 @@ pub struct Section {
     /// placement moves each element's control point from its three-quarter point to
     /// $\tfrac14 + \tfrac12\,\mathrm{CLAF}$ of its chord, which scales its lift slope by it.
     pub claf: f64,
+    /// The section's typed drag polar (AVL's `CDCL`), if any: the lattice gives each strip the
+    /// polar interpolated across the span ([`Cdcl::between`]) and the solver its viscous force.
+    pub polar: Option<Cdcl>,
 }
 
 impl Section {
@@ -51,6 +55,7 @@ impl Section {
             airfoil,
             controls: Vec::new(),
             claf: 1.0,
+            polar: None,
         })
     }
 

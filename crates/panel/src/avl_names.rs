@@ -1,5 +1,5 @@
 //! The vortex lattice's results under the names AVL prints them with (its `FT` and `ST`
-//! listings), for comparing with AVL: totals (`CLtot`, `CDtot`, `CYtot`, `Cl'tot`, `Cmtot`,
+//! listings), for comparing with AVL: totals (`CLtot`, `CDtot`, `CDvis`, `CDind`, `CYtot`, `Cl'tot`, `Cmtot`,
 //! `Cn'tot`), the Trefftz plane (`CLff`, `CDff`, `CYff`, `e`), the derivatives `CLa` … `Cnr` (the
 //! force or moment, then the variable a, b, p, q, r) and, for control `k` (1-based), `CLd<k>` …
 //! `Cnd<k>` and `CDffd<k>` **per degree**, their moments in body axes, as AVL prints them; `Xnp`.
@@ -20,6 +20,8 @@ pub fn avl_quantities(s: &VlmSolution, d: &StabilityDerivatives, alpha: f64) -> 
     let mut v: Vec<(String, f64)> = [
         ("CLtot", c.lift),
         ("CDtot", c.drag),
+        ("CDvis", s.viscous_drag),
+        ("CDind", c.drag - s.viscous_drag),
         ("CYtot", c.side),
         ("Cl'tot", c.roll),
         ("Cmtot", c.pitch),
@@ -101,11 +103,12 @@ pub fn compare_with_avl(avl: &[(String, f64)], ours: &[(String, f64)], longitudi
 }
 
 /// Whether an AVL quantity belongs to the symmetric motion: lift, drag and pitching moment and
-/// their α, q and control derivatives, the Trefftz plane's lift and drag, e and the neutral point.
+/// their α, q and control derivatives, the viscous and induced drag, the Trefftz plane's lift and drag, e
+/// and the neutral point.
 pub fn is_longitudinal(name: &str) -> bool {
     let force = ["CL", "CD", "Cm"].iter().any(|f| name.starts_with(f));
     let variable = name.ends_with("tot") || name.ends_with('a') || name.ends_with('q') || name.contains('d');
-    (force && variable) || ["CLff", "CDff", "e", "Xnp"].contains(&name)
+    (force && variable) || ["CLff", "CDff", "CDvis", "CDind", "e", "Xnp"].contains(&name)
 }
 
 /// The model of an AVL file ([`avl_model`]) at the α, β and Mach of AVL's own print of a case,
@@ -123,6 +126,8 @@ pub fn against_avl_print(geometry: &AvlGeometry, print: &str) -> Result<Agreemen
     for (k, v) in &mut ours {
         match k.as_str() {
             "CDtot" => *v = with.drag,
+            // AVL counts its CDp in CDvis.
+            "CDvis" => *v += geometry.cdp,
             "CYtot" => *v = with.side,
             _ => {}
         }

@@ -21,7 +21,7 @@
 //! Aerodynamics*, §3.5 and §10.4 (source and doublet lines); the facts of AVL's `SRDSET`,
 //! `VSRD` and `BDFORC` (its core, its strengths and its segment force).
 
-use crate::vortex_lattice::Stretch;
+use crate::vortex_lattice::{Columns, Stretch};
 use morph_geometry::SlenderBody;
 use nalgebra::{Matrix3, SMatrix, Vector3};
 use std::f64::consts::PI;
@@ -122,7 +122,7 @@ impl Bodies {
         motion: &SMatrix<f64, 6, 1>,
         rates: &[SMatrix<f64, 6, 1>],
         rho: f64,
-    ) -> Vec<Vec<(Vector3<f64>, Vector3<f64>)>> {
+    ) -> Vec<Columns> {
         self.ranges
             .iter()
             .map(|range| {

@@ -363,6 +363,8 @@ pub struct VlmSolution {
     pub surfaces: Vec<Loads>,
     /// Loads on each body ([`VortexLattice::with_bodies`]), in the totals.
     pub bodies: Vec<Loads>,
+    /// The strips' viscous drag from their polars (AVL's `CDvis`), in the totals' drag.
+    pub viscous_drag: f64,
     /// Loading of every strip.
     pub strips: Vec<StripLoad>,
     /// Far-field (Trefftz-plane) coefficients: lift and side force from the wake's circulation,
@@ -388,8 +390,11 @@ pub struct StripLoad {
     pub ccl: f64,
     /// $c_l$.
     pub cl: f64,
-    /// $c_d$: the strip's near-field (induced) force along the freestream per $q$ and its area.
+    /// $c_d$: the strip's near-field force along the freestream per $q$ and its area (induced,
+    /// and viscous where the strip has a polar).
     pub cd: f64,
+    /// Its viscous part (AVL's `cdv`), zero without a polar.
+    pub cdv: f64,
     /// $c_{m,c/4}$: the strip's moment about its quarter-chord point, about its spanwise axis
     /// (nose up positive), per $q$, its area and its chord.
     pub cm: f64,
@@ -646,7 +651,17 @@ impl VortexLattice {
         if (0..n).any(|i| (0..=variables.len()).any(|c| !gamma[(i, c)].is_finite())) {
             return Err(PanelError::NonFinite("circulation"));
         }
-        let loads = self.horseshoe_loads(&onset, &gamma, variables, motion, flow.density);
+        let mut loads = self.horseshoe_loads(&onset, &gamma, variables, motion, flow.density);
+        let forces: Vec<Vector3<f64>> = loads.iter().map(|l| l[0].0).collect();
+        // Each strip's viscous force joins its first panel's loads (its moment taken at the
+        // strip's quarter chord), so the totals, surfaces and derivatives hold it.
+        let viscous = self.viscous_loads(&onset, &loads, variables, flow);
+        for (k, v) in &viscous {
+            let first = self.lattice.strips[*k].panels.start;
+            for (l, (f, m)) in loads[first].iter_mut().zip(v) {
+                *l = (l.0 + f, l.1 + m);
+            }
+        }
         let body_loads = self.bodies.as_ref().map_or_else(Vec::new, |b| {
             let rates: Vec<Motion> = variables.iter().map(|&v| onset.motion(Some(v))).collect();
             b.bodies.loads(&onset.motion(None), &rates, flow.density)
@@ -687,8 +702,18 @@ impl VortexLattice {
             })
             .collect();
         let gamma0: Vec<f64> = (0..n).map(|i| gamma[(i, 0)]).collect();
-        let forces: Vec<Vector3<f64>> = loads.iter().map(|l| l[0].0).collect();
-        let strips = self.strip_loads(&forces, flow);
+        let mut viscous_forces = vec![Vector3::zeros(); self.lattice.strips.len()];
+        for (k, v) in &viscous {
+            viscous_forces[*k] = v[0].0;
+        }
+        let strips = self.strip_loads(&forces, &viscous_forces, flow);
+        let x_stability = Vector3::new(flow.alpha.cos(), 0.0, flow.alpha.sin());
+        let viscous_drag = viscous
+            .iter()
+            .filter(|(k, _)| self.lattice.surfaces[self.lattice.strips[*k].surface].load)
+            .map(|(_, v)| v[0].0.dot(&x_stability))
+            .sum::<f64>()
+            / (q * self.reference.area);
         let wakes = self.trefftz_strips(&gamma0);
         let trefftz = trefftz_plane(&wakes, flow, &self.reference, self.horseshoes.trefftz_core);
         let control_drag = self.control_trefftz_drag(&wakes, &gamma, variables, flow);
@@ -705,6 +730,7 @@ impl VortexLattice {
             total,
             surfaces: surfaces.collect(),
             bodies: body_loads.iter().map(|b| Loads::new(b[0].0, b[0].1, flow, &self.reference)).collect(),
+            viscous_drag,
             strips,
             trefftz,
             span_efficiency: span_efficiency(&trefftz, aspect),
@@ -761,7 +787,7 @@ impl VortexLattice {
         variables: &[Variable],
         motion: Option<&SurfaceMotion>,
         rho: f64,
-    ) -> Vec<Vec<(Vector3<f64>, Vector3<f64>)>> {
+    ) -> Vec<Columns> {
         let reference = onset.reference;
         let induced = self.induced_at_force_points(gamma);
         (0..self.len())
@@ -998,14 +1024,75 @@ impl VortexLattice {
         blocks.concat()
     }
 
-    fn strip_loads(&self, forces: &[Vector3<f64>], flow: &FlowCondition) -> Vec<StripLoad> {
+    /// The viscous force of every strip with a polar ([`morph_geometry::Cdcl`]), as AVL applies
+    /// it: the strip's lift coefficient $c_l$ (its inviscid force along its lift direction, the
+    /// stability x axis crossed with its spanwise axis, per $q$ and its area) gives $c_d(c_l)$, and
+    /// the force $\frac12\rho S c_d |\mathbf V|\mathbf V$ acts along the onset $\mathbf V$ (freestream and
+    /// rotation) at the quarter-chord point of its control station. Its rates are exact: through
+    /// $c_l$'s rate (its force's, and its lift direction's turn with α) and the onset's.
+    /// `(strip, [(force, moment about the reference) per column])`.
+    fn viscous_loads(
+        &self,
+        onset: &Onset,
+        loads: &[Columns],
+        variables: &[Variable],
+        flow: &FlowCondition,
+    ) -> Vec<(usize, Columns)> {
+        let (q, half_rho) = (flow.dynamic_pressure(), 0.5 * flow.density);
+        let (sa, ca) = flow.alpha.sin_cos();
+        let (x_stability, d_x_stability) = (Vector3::new(ca, 0.0, sa), Vector3::new(-sa, 0.0, ca));
+        let reference = onset.reference;
+        self.lattice
+            .strips
+            .iter()
+            .enumerate()
+            .filter_map(|(k, strip)| {
+                let polar = strip.polar.as_ref()?;
+                let panel = &self.lattice.panels[strip.panels.start];
+                let along = panel.bound[1] - panel.bound[0];
+                let span = Vector3::new(0.0, along.y, along.z).try_normalize(1e-300)?;
+                let raw = x_stability.cross(&span);
+                let (lift_axis, raw_norm) = (raw.try_normalize(1e-300)?, raw.norm());
+                let area = strip.chord * strip.width;
+                let force_of = |c: usize| -> Vector3<f64> { strip.panels.clone().map(|i| loads[i][c].0).sum() };
+                let f0 = force_of(0);
+                let cl = f0.dot(&lift_axis) / (q * area);
+                let (cd, cd_cl) = polar.drag(cl);
+                let point = strip.leading_edge + Vector3::new(0.25 * strip.chord, 0.0, 0.0);
+                let v = onset.relative(&point, Vector3::zeros());
+                let speed = v.norm();
+                let arm = point - reference;
+                let mut out = Vec::with_capacity(1 + variables.len());
+                let f = half_rho * area * cd * speed * v;
+                out.push((f, arm.cross(&f)));
+                for (c, &variable) in variables.iter().enumerate() {
+                    let mut d_cl = force_of(c + 1).dot(&lift_axis);
+                    if variable == Variable::Alpha {
+                        let d_raw = d_x_stability.cross(&span);
+                        let d_axis = (d_raw - lift_axis * lift_axis.dot(&d_raw)) / raw_norm;
+                        d_cl += f0.dot(&d_axis);
+                    }
+                    let d_cl = d_cl / (q * area);
+                    let dv = onset.rate(variable, &point);
+                    let d_speed_v = speed * dv + v * (v.dot(&dv) / speed);
+                    let df = half_rho * area * (cd_cl * d_cl * speed * v + cd * d_speed_v);
+                    out.push((df, arm.cross(&df)));
+                }
+                Some((k, out))
+            })
+            .collect()
+    }
+
+    /// Each strip's loading from its panels' forces and its viscous force (at its quarter chord).
+    fn strip_loads(&self, forces: &[Vector3<f64>], viscous: &[Vector3<f64>], flow: &FlowCondition) -> Vec<StripLoad> {
         let q = flow.dynamic_pressure();
         let drag = flow.freestream().normalize();
         self.lattice
             .strips
             .iter()
-            .map(|s| {
-                let f: Vector3<f64> = s.panels.clone().map(|i| forces[i]).sum();
+            .zip(viscous)
+            .map(|(s, fv)| {
+                let f: Vector3<f64> = s.panels.clone().map(|i| forces[i]).sum::<Vector3<f64>>() + fv;
                 let panel = &self.lattice.panels[s.panels.start];
                 // The strip's "up": its normal with the freestream part removed.
                 let up = (panel.normal - drag * panel.normal.dot(&drag)).normalize();
@@ -1025,6 +1112,7 @@ impl VortexLattice {
                     ccl,
                     cl: ccl / s.chord,
                     cd: f.dot(&drag) / (q * area),
+                    cdv: fv.dot(&drag) / (q * area),
                     cm: moment.dot(&along) / (q * area * s.chord),
                 }
             })
@@ -1076,6 +1164,9 @@ fn gather_components(components: &[usize]) -> [usize; LANES] {
 
 /// A piece of a trailing leg on the surface: its middle, its vector and its middle's velocity.
 type LegPiece = (Vector3<f64>, Vector3<f64>, Vector3<f64>);
+
+/// A force and a moment for each column (the loads, then their rate along each variable).
+pub(crate) type Columns = Vec<(Vector3<f64>, Vector3<f64>)>;
 
 /// Induced velocities, one per right-hand side.
 type Velocities = Vec<Vector3<f64>>;

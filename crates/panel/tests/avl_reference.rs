@@ -24,9 +24,9 @@ fn check(file: &str, alpha_deg: f64, beta_deg: f64) {
     assert_eq!(model.lattice().controls.iter().map(|c| c.name.clone()).collect::<Vec<_>>(), controls);
     let flow = FlowCondition { beta: beta_deg.to_radians(), ..FlowCondition::new(1.0, alpha_deg.to_radians()) };
     let (s, d) = model.derivatives(&flow).unwrap();
-    let mut ours = avl_quantities(&s, &d, flow.alpha);
-    // AVL's CDind is the near-field drag of its CDtot (no profile drag in these files).
-    ours.push(("CDind".into(), s.total.coefficients.drag));
+    // These files have no polar: their CDvis is zero here and in AVL, and not counted.
+    let ours: Vec<(String, f64)> =
+        avl_quantities(&s, &d, flow.alpha).into_iter().filter(|(k, _)| k != "CDvis").collect();
     let mut failures = Vec::new();
     for (name, value) in &ours {
         let reference = *avl.get(name).unwrap_or_else(|| panic!("AVL prints {name}"));

@@ -18,11 +18,17 @@ fn folder() -> PathBuf {
 /// The two conditions of the reference prints, degrees.
 const CONDITIONS: [(f64, f64); 2] = [(3.0, 2.0), (6.0, -4.0)];
 
+/// The conditions of the half models (`IYsym = 1`): without sideslip, since at β ≠ 0 AVL's half
+/// model is a half wing in sideslip beside a mirror wall (its image sees the mirrored
+/// freestream), not an aircraft in sideslip.
+const HALF_MODEL_CONDITIONS: [(f64, f64); 2] = [(3.0, 0.0), (6.0, 0.0)];
+
 /// One file against AVL at both conditions.
 fn agreement(name: &str) -> Agreement {
     let geometry = AvlGeometry::read(&folder().join(format!("{name}.avl"))).unwrap();
     let mut total = Agreement::default();
-    for (alpha, beta) in CONDITIONS {
+    let conditions = if geometry.y_symmetric { HALF_MODEL_CONDITIONS } else { CONDITIONS };
+    for (alpha, beta) in conditions {
         let print = std::fs::read_to_string(folder().join(format!("{name}_alpha{alpha}_beta{beta}.txt"))).unwrap();
         total.add(against_avl_print(&geometry, &print).unwrap());
     }
@@ -52,35 +58,35 @@ fn every_sample_file_reads() {
 /// Regression check: quantities within 1 % (or 0.002 below 0.2) of AVL per file, of those
 /// compared, recorded from this code. `supraf` is a body alone (no lattice).
 const AGREEMENT: [(&str, usize, usize); 29] = [
-    ("al", 96, 96),
-    ("allegro", 96, 96),
-    ("asond", 108, 108),
-    ("b737", 113, 132),
-    ("bd", 96, 96),
-    ("bd2", 96, 96),
-    ("d81", 128, 132),
-    ("d81t", 128, 132),
-    ("ellip", 36, 40),
-    ("ellip2", 24, 24),
-    ("h", 84, 84),
-    ("h6", 72, 72),
-    ("hershey", 83, 84),
-    ("longwing", 12, 12),
-    ("ow", 39, 71),
-    ("plane", 108, 108),
-    ("sample", 72, 72),
-    ("square", 72, 72),
-    ("sub", 96, 96),
-    ("supergee", 120, 120),
-    ("supra", 119, 120),
-    ("supra0", 119, 120),
-    ("test", 120, 120),
-    ("testcd", 6, 22),
-    ("testdes", 8, 22),
-    ("ttest", 120, 120),
-    ("vanilla", 120, 120),
-    ("vanilla2", 120, 120),
-    ("wing", 96, 96),
+    ("al", 100, 100),
+    ("allegro", 100, 100),
+    ("asond", 112, 112),
+    ("b737", 117, 136),
+    ("bd", 100, 100),
+    ("bd2", 100, 100),
+    ("d81", 132, 136),
+    ("d81t", 132, 136),
+    ("ellip", 44, 44),
+    ("ellip2", 28, 28),
+    ("h", 88, 88),
+    ("h6", 76, 76),
+    ("hershey", 87, 88),
+    ("longwing", 14, 14),
+    ("ow", 41, 75),
+    ("plane", 112, 112),
+    ("sample", 76, 76),
+    ("square", 76, 76),
+    ("sub", 100, 100),
+    ("supergee", 124, 124),
+    ("supra", 123, 124),
+    ("supra0", 123, 124),
+    ("test", 124, 124),
+    ("testcd", 26, 26),
+    ("testdes", 26, 26),
+    ("ttest", 124, 124),
+    ("vanilla", 124, 124),
+    ("vanilla2", 124, 124),
+    ("wing", 100, 100),
 ];
 
 #[test]
@@ -100,15 +106,15 @@ fn the_lattice_against_avl_on_its_samples() {
         compared += a.compared;
     }
     assert!(failures.is_empty(), "{failures:#?}");
-    assert_eq!((within, compared), (2507, 2603), "the totals of AGREEMENT");
+    assert_eq!((within, compared), (2653, 2717), "the totals of AGREEMENT");
 }
 
 /// Regression check: AVL's own prints at Mach 0.3 and 0.6 on the 737 and 0.5 on the square wing
 /// (`NAME_machM_alphaA_betaB.txt`, made by `make_reference.sh` through AVL's `MN`), quantities
 /// within 1 % or 0.002 of AVL's, recorded from this code, beside the same files at Mach 0
-/// (b737 113 of 132, square 72 of 72).
+/// (b737 117 of 136, square 76 of 76).
 const MACH_AGREEMENT: [(&str, &str, usize, usize); 3] =
-    [("b737", "0.3", 113, 132), ("b737", "0.6", 112, 132), ("square", "0.5", 72, 72)];
+    [("b737", "0.3", 117, 136), ("b737", "0.6", 116, 136), ("square", "0.5", 76, 76)];
 
 #[test]
 fn prandtl_glauert_against_avl() {
@@ -193,6 +199,42 @@ fn strip_loads_are_avls() {
         assert!(near(ours.cd, r[8], 0.0, 0.001), "{what}: cd {} against {}", ours.cd, r[8]);
         assert!(near(ours.cm, r[10], 0.02, 0.002), "{what}: cm {} against {}", ours.cm, r[10]);
     }
+}
+
+/// The viscous strip drag of `testcd.avl`'s typed polar (`CDCL`) beside AVL's strip table at
+/// α = 3° (`testcd_strips_alpha3.txt`): each strip's cdv within 0.2 % of AVL's, its cl within
+/// 0.5 % or 0.002, and the totals' CDvis within 0.2 %.
+#[test]
+fn viscous_strip_drag_is_avls() {
+    let geometry = AvlGeometry::read(&folder().join("testcd.avl")).unwrap();
+    let model = morph_panel::avl_model(&geometry, geometry.reference, 0.0).unwrap();
+    let s = model.solve(&morph_panel::FlowCondition::new(1.0, 3f64.to_radians())).unwrap();
+    let text = std::fs::read_to_string(folder().join("testcd_strips_alpha3.txt")).unwrap();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .filter_map(|l| l.split_whitespace().map(|w| w.parse::<f64>().ok()).collect::<Option<Vec<f64>>>())
+        .filter(|v| v.len() == 13)
+        .collect();
+    assert_eq!(rows.len(), 10);
+    for r in &rows {
+        let ours = s
+            .strips
+            .iter()
+            .filter(|x| x.position.y > 0.0)
+            .min_by(|a, b| (a.position.y - r[1]).abs().total_cmp(&(b.position.y - r[1]).abs()));
+        let ours = ours.unwrap();
+        assert!((ours.cdv / r[9] - 1.0).abs() < 0.002, "strip {}: cdv {} against {}", r[0], ours.cdv, r[9]);
+        assert!(
+            (ours.cl - r[7]).abs() <= (0.005 * r[7].abs()).max(0.002),
+            "strip {}: cl {} against {}",
+            r[0],
+            ours.cl,
+            r[7]
+        );
+    }
+    let print = std::fs::read_to_string(folder().join("testcd_alpha3_beta0.txt")).unwrap();
+    let cdvis = morph_geometry::read_avl_print(&print).0.into_iter().find(|(k, _)| k == "CDvis").unwrap().1;
+    assert!((s.viscous_drag / cdvis - 1.0).abs() < 0.002, "CDvis {} against {cdvis}", s.viscous_drag);
 }
 
 /// AVL's solution of a run case: its name, α and β (deg), CL, and each control (deg).

@@ -167,10 +167,37 @@ fn symmetric_split_equals_full_solve() {
 /// Every right-hand-side derivative equals a central difference of the full solve (1e-6 relative).
 #[test]
 fn derivatives_equal_finite_differences() {
-    let m = thesis_aircraft(0.25, 0.7);
     let base = FlowCondition { beta: 0.03, rates: Vector3::new(0.1, 0.05, -0.08), ..FlowCondition::new(18.0, 0.05) }
         .with_control("elevator", 0.02);
-    let (_, d) = m.derivatives(&base).unwrap();
+    assert_derivatives_are_rates(&thesis_aircraft(0.25, 0.7), &base);
+}
+
+/// The same with a fuselage beside the surfaces and a drag polar on every strip (AVL's
+/// Bubble Dancer sailplane `bd.avl` with its pod, and a typed CDCL polar, in stall on some
+/// strips): the bodies' and the viscous forces' rates are exact too.
+#[test]
+fn derivatives_with_bodies_and_polars_equal_finite_differences() {
+    let folder = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/avl_samples");
+    let geometry = morph_geometry::AvlGeometry::read(&folder.join("bd.avl")).unwrap();
+    assert!(!geometry.bodies.is_empty());
+    let mut lattice = geometry.lattice().unwrap();
+    let polar = morph_geometry::Cdcl::from_points([-0.2, 0.02, 0.3, 0.01, 0.45, 0.015]).unwrap();
+    for strip in &mut lattice.strips {
+        strip.polar = Some(polar);
+    }
+    let model = VortexLattice::new(lattice, geometry.reference, VlmOptions::avl().with_mach(0.3))
+        .unwrap()
+        .with_bodies(&geometry.bodies)
+        .unwrap();
+    let base = FlowCondition { beta: 0.05, rates: Vector3::new(0.3, 0.2, -0.25), ..FlowCondition::new(18.0, 0.06) }
+        .with_control("elevator", 0.02);
+    let (s, _) = model.derivatives(&base).unwrap();
+    assert!(s.viscous_drag > 0.01 && s.bodies.len() == 1, "{} {:?}", s.viscous_drag, s.bodies);
+    assert_derivatives_are_rates(&model, &base);
+}
+
+fn assert_derivatives_are_rates(m: &VortexLattice, base: &FlowCondition) {
+    let (_, d) = m.derivatives(base).unwrap();
     let h = 1e-5;
     let c = |flow: &FlowCondition| m.solve(flow).unwrap().total.coefficients;
     let central = |plus: FlowCondition, minus: FlowCondition, scale: f64| {

@@ -27,6 +27,24 @@ open(sys.argv[1], "w").write(text[start:end + 1])
 PY
   done
 done
+# The half models (IYsym = 1: ellip, ellip2, testcd, testdes) also at β = 0: at β ≠ 0 AVL's half
+# model is a half wing in sideslip beside a mirror wall, not an aircraft in sideslip.
+for name in ellip ellip2 testcd testdes; do
+  for alpha in 3 6; do
+    out="${name}_alpha${alpha}_beta0.txt"
+    printf 'LOAD %s.avl\nOPER\nA A %s\nX\nST\n\nQUIT\n' "$name" "$alpha" | timeout 60 "$AVL" > /tmp/avl_full.txt 2>&1 || true
+    python3 - "$out" <<'PY'
+import sys
+text = open("/tmp/avl_full.txt", errors="replace").read()
+start = text.rfind(" Vortex Lattice Output -- Total Forces")
+end = text.find("Neutral point", start)
+if start < 0 or end < 0:
+    sys.exit(f"no ST print for {sys.argv[1]}")
+end = text.find("\n", end)
+open(sys.argv[1], "w").write(text[start:end + 1])
+PY
+  done
+done
 # The Prandtl–Glauert cases: the 737 at Mach 0.3 and 0.6 and the square wing at 0.5 (OPER's
 # parameter menu M, then MN), at both conditions.
 for mach_case in "b737 0.3" "b737 0.6" "square 0.5"; do
@@ -51,6 +69,9 @@ done
 # AVL's strip table (FS) of vanilla.avl at α = 3°, for the strip loads.
 printf 'LOAD vanilla.avl\nOPER\nA A 3\nX\nFS\n\nQUIT\n' | timeout 60 "$AVL" > /tmp/avl_full.txt 2>&1 || true
 sed -n "/Surface and Strip Forces by surface/,/^ ------/p" /tmp/avl_full.txt | sed "$ d" > vanilla_strips_alpha3.txt
+# And of testcd.avl (its CDCL polar: each strip's viscous cd) at α = 3°.
+printf 'LOAD testcd.avl\nOPER\nA A 3\nX\nFS\n\nQUIT\n' | timeout 60 "$AVL" > /tmp/avl_full.txt 2>&1 || true
+sed -n "/Surface and Strip Forces by surface/,/^ ------/p" /tmp/avl_full.txt | sed "$ d" > testcd_strips_alpha3.txt
 # AVL's solution of every run case of every run file (CASE, then each case selected and executed).
 for run in *.run; do
   name=${run%.run}
