@@ -137,11 +137,10 @@ fn run() -> Result<String, String> {
         return Err(format!("Mach {} is outside 0 … {MAX_MACH} (Prandtl–Glauert is subsonic)", geometry.mach));
     }
     warn_of_the_file(&args.file, &geometry);
-    if geometry.surfaces.is_empty() {
+    if geometry.surfaces.is_empty() && (args.panel || args.modes) {
         return Err(format!(
-            "{}: the file has no lifting surface, only bodies ({}): a body alone is not solved here",
-            args.file.display(),
-            geometry.bodies.iter().map(|b| b.name.as_str()).collect::<Vec<_>>().join(", ")
+            "{}: a file of bodies alone runs with the vortex lattice's body model only",
+            args.file.display()
         ));
     }
     let start = Instant::now();

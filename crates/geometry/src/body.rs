@@ -53,7 +53,7 @@ impl BodyShape {
     /// sides must not cross.
     fn check(&self) -> Result<()> {
         let end = *self.outline.s.last().expect("two knots at least");
-        let x = |s: f64| self.outline.x.eval(s)[0];
+        let x = |s: f64| self.outline.x(s)[0];
         let length = (self.tail_x() - self.nose_x()).abs().max(1e-300);
         for (from, to) in [(self.nose, 0.0), (self.nose, end)] {
             let mut last = x(from);
@@ -85,21 +85,21 @@ impl BodyShape {
 
     /// The nose's x.
     pub fn nose_x(&self) -> f64 {
-        self.outline.x.eval(self.nose)[0]
+        self.outline.x(self.nose)[0]
     }
 
     /// The tail's x: the middle of the outline's two ends (AVL's trailing-edge point).
     pub fn tail_x(&self) -> f64 {
         let end = *self.outline.s.last().expect("two knots at least");
-        0.5 * (self.outline.x.eval(0.0)[0] + self.outline.x.eval(end)[0])
+        0.5 * (self.outline.x(0.0)[0] + self.outline.x(end)[0])
     }
 
     /// The thread line's ordinate and the thickness (diameter) at station `x`: the mean and the
     /// difference of the first side's and the second side's ordinates there.
     pub fn thread_and_thickness(&self, x: f64) -> (f64, f64) {
         let end = *self.outline.s.last().expect("two knots at least");
-        let first = self.outline.y.eval(self.outline.at_x(x, 0.0, self.nose))[0];
-        let second = self.outline.y.eval(self.outline.at_x(x, self.nose, end))[0];
+        let first = self.outline.y(self.outline.at_x(x, 0.0, self.nose))[0];
+        let second = self.outline.y(self.outline.at_x(x, self.nose, end))[0];
         (0.5 * (first + second), first - second)
     }
 }

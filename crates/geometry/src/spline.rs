@@ -71,46 +71,73 @@ impl Spline {
 }
 
 /// A plane curve splined in its arc length (the chord-line polygon's length, as AVL's `SCALC`):
-/// $x(s)$ and $y(s)$.
+/// $x(s)$ and $y(s)$. A point given twice in a row is a corner: the curve is splined separately
+/// on each side of it (AVL's and XFoil's `SEGSPL`), so a straight stretch between corners stays
+/// straight.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ArcSpline {
-    /// The knots' arc lengths.
+    /// The knots' arc lengths (a corner's twice).
     pub s: Vec<f64>,
-    /// $x(s)$.
-    pub x: Spline,
-    /// $y(s)$.
-    pub y: Spline,
+    /// The pieces between corners: their first arc length, $x(s)$ and $y(s)$.
+    pieces: Vec<(f64, Spline, Spline)>,
 }
 
 impl ArcSpline {
-    /// The curve through `points` in order; repeated consecutive points are dropped. `None` for
-    /// fewer than two distinct points or a non-finite coordinate.
+    /// The curve through `points` in order, a repeated point a corner. `None` for fewer than two
+    /// distinct points or a non-finite coordinate.
     pub fn new(points: &[[f64; 2]]) -> Option<Self> {
-        let mut kept: Vec<[f64; 2]> = Vec::with_capacity(points.len());
-        for p in points {
-            if !(p[0].is_finite() && p[1].is_finite()) {
-                return None;
-            }
-            if kept.last().is_none_or(|q: &[f64; 2]| (p[0] - q[0]).hypot(p[1] - q[1]) > 0.0) {
-                kept.push(*p);
-            }
+        if points.iter().flatten().any(|v| !v.is_finite()) {
+            return None;
         }
         let mut s = vec![0.0];
-        for w in kept.windows(2) {
+        for w in points.windows(2) {
             s.push(s[s.len() - 1] + (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]));
         }
-        let xs: Vec<f64> = kept.iter().map(|p| p[0]).collect();
-        let ys: Vec<f64> = kept.iter().map(|p| p[1]).collect();
-        Some(Self { x: Spline::new(&s, &xs)?, y: Spline::new(&s, &ys)?, s })
+        let mut pieces = Vec::new();
+        let mut start = 0;
+        for end in 1..=points.len() {
+            if end == points.len() || s[end] <= s[end - 1] {
+                // Knots start..end form one piece (a repeated knot starts the next).
+                let (knots, xs, ys): (Vec<f64>, Vec<f64>, Vec<f64>) = (
+                    s[start..end].to_vec(),
+                    points[start..end].iter().map(|p| p[0]).collect(),
+                    points[start..end].iter().map(|p| p[1]).collect(),
+                );
+                if knots.len() >= 2 {
+                    pieces.push((knots[0], Spline::new(&knots, &xs)?, Spline::new(&knots, &ys)?));
+                }
+                start = end;
+            }
+        }
+        if pieces.is_empty() {
+            return None;
+        }
+        Some(Self { s, pieces })
+    }
+
+    /// The piece that holds arc length `s` (the first or last beyond the ends).
+    fn piece(&self, s: f64) -> &(f64, Spline, Spline) {
+        let k = self.pieces.partition_point(|p| p.0 <= s).max(1) - 1;
+        &self.pieces[k]
+    }
+
+    /// $x$ and its first and second derivatives at arc length `s`.
+    pub fn x(&self, s: f64) -> [f64; 3] {
+        self.piece(s).1.eval(s)
+    }
+
+    /// $y$ and its first and second derivatives at arc length `s`.
+    pub fn y(&self, s: f64) -> [f64; 3] {
+        self.piece(s).2.eval(s)
     }
 
     /// The arc length where x is least (the leading edge or the nose): the zero of $x'(s)$ by
     /// bisection in the intervals beside the leftmost knot.
     pub fn leftmost(&self) -> f64 {
-        let k = (0..self.s.len()).min_by(|&a, &b| self.x.eval(self.s[a])[0].total_cmp(&self.x.eval(self.s[b])[0]));
+        let k = (0..self.s.len()).min_by(|&a, &b| self.x(self.s[a])[0].total_cmp(&self.x(self.s[b])[0]));
         let k = k.unwrap_or(0);
         let (mut a, mut b) = (self.s[k.saturating_sub(1)], self.s[(k + 1).min(self.s.len() - 1)]);
-        let slope = |s: f64| self.x.eval(s)[1];
+        let slope = |s: f64| self.x(s)[1];
         if slope(a) > 0.0 || slope(b) < 0.0 {
             return self.s[k];
         }
@@ -128,7 +155,7 @@ impl ArcSpline {
     /// The arc length in `[from, to]` where $x(s) = x$, by bisection (the branch taken as monotone
     /// in x); the nearer end where x lies beyond the branch.
     pub fn at_x(&self, x: f64, from: f64, to: f64) -> f64 {
-        let f = |s: f64| self.x.eval(s)[0] - x;
+        let f = |s: f64| self.x(s)[0] - x;
         let (fa, fb) = (f(from), f(to));
         if fa * fb > 0.0 {
             return if fa.abs() < fb.abs() { from } else { to };
@@ -167,6 +194,19 @@ mod tests {
         }
     }
 
+    /// A repeated point is a corner: the straight side beyond it stays straight.
+    #[test]
+    fn a_repeated_point_is_a_corner() {
+        let points = [[0.0, 0.0], [1.0, 1.0], [2.0, 1.5], [2.0, 1.5], [6.0, 0.5]];
+        let c = ArcSpline::new(&points).unwrap();
+        let (s0, s1) = (c.s[3], c.s[4]);
+        for t in [0.25, 0.5, 0.75] {
+            let s = s0 + t * (s1 - s0);
+            assert_relative_eq!(c.x(s)[0], 2.0 + 4.0 * t, epsilon = 1e-12);
+            assert_relative_eq!(c.y(s)[0], 1.5 - t, epsilon = 1e-12);
+        }
+    }
+
     /// A circle's leftmost point and the arc lengths of its x stations.
     #[test]
     fn finds_a_circles_nose() {
@@ -179,8 +219,8 @@ mod tests {
             .collect();
         let c = ArcSpline::new(&points).unwrap();
         let nose = c.leftmost();
-        assert_relative_eq!(c.x.eval(nose)[0], 0.0, epsilon = 1e-5);
+        assert_relative_eq!(c.x(nose)[0], 0.0, epsilon = 1e-5);
         let s = c.at_x(1.0, 0.0, nose);
-        assert_relative_eq!(c.y.eval(s)[0].abs(), 1.0, epsilon = 1e-4);
+        assert_relative_eq!(c.y(s)[0].abs(), 1.0, epsilon = 1e-4);
     }
 }

@@ -8,5 +8,9 @@ use morph_geometry::{AvlGeometry, Reference};
 /// The model of `geometry` with its moments about `reference`'s point at Mach `mach`
 /// (Prandtl–Glauert as AVL applies it, [`VlmOptions::mach`]), its bodies beside its surfaces.
 pub fn avl_model(geometry: &AvlGeometry, reference: Reference, mach: f64) -> Result<VortexLattice> {
-    VortexLattice::new(geometry.lattice()?, reference, VlmOptions::avl().with_mach(mach))?.with_bodies(&geometry.bodies)
+    let options = VlmOptions::avl().with_mach(mach);
+    if geometry.surfaces.is_empty() {
+        return VortexLattice::of_bodies(&geometry.bodies, reference, options);
+    }
+    VortexLattice::new(geometry.lattice()?, reference, options)?.with_bodies(&geometry.bodies)
 }

@@ -117,12 +117,7 @@ impl Bodies {
 
     /// Each body's force and moment (about the reference point) for the onset `motion` (V, ω), and
     /// their rates along `rates` (one (dV, dω) per variable): `[body][column]`, column 0 the loads.
-    pub(crate) fn loads(
-        &self,
-        motion: &SMatrix<f64, 6, 1>,
-        rates: &[SMatrix<f64, 6, 1>],
-        rho: f64,
-    ) -> Vec<Columns> {
+    pub(crate) fn loads(&self, motion: &SMatrix<f64, 6, 1>, rates: &[SMatrix<f64, 6, 1>], rho: f64) -> Vec<Columns> {
         self.ranges
             .iter()
             .map(|range| {

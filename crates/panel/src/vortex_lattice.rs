@@ -406,6 +406,19 @@ impl VortexLattice {
         if lattice.is_empty() {
             return Err(PanelError::Empty);
         }
+        Self::assemble(lattice, reference, options)
+    }
+
+    /// A model of slender bodies alone, without lifting surfaces (an AVL file of a fuselage or a
+    /// hull only): their loads and derivatives ([`VortexLattice::with_bodies`]).
+    pub fn of_bodies(bodies: &[SlenderBody], reference: Reference, options: VlmOptions) -> Result<Self> {
+        if bodies.iter().all(|b| b.nodes.len() < 2) {
+            return Err(PanelError::Empty);
+        }
+        Self::assemble(Lattice::default(), reference, options.with_symmetry(false))?.with_bodies(bodies)
+    }
+
+    fn assemble(lattice: Lattice, reference: Reference, options: VlmOptions) -> Result<Self> {
         for (name, value) in [("area", reference.area), ("chord", reference.chord), ("span", reference.span)] {
             if !(value.is_finite() && value > 0.0) {
                 return Err(PanelError::Reference { name, value });

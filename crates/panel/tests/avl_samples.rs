@@ -56,8 +56,8 @@ fn every_sample_file_reads() {
 }
 
 /// Regression check: quantities within 1 % (or 0.002 below 0.2) of AVL per file, of those
-/// compared, recorded from this code. `supraf` is a body alone (no lattice).
-const AGREEMENT: [(&str, usize, usize); 29] = [
+/// compared, recorded from this code. `supraf` is a body alone.
+const AGREEMENT: [(&str, usize, usize); 30] = [
     ("al", 100, 100),
     ("allegro", 100, 100),
     ("asond", 112, 112),
@@ -79,6 +79,7 @@ const AGREEMENT: [(&str, usize, usize); 29] = [
     ("sub", 100, 100),
     ("supergee", 124, 124),
     ("supra", 123, 124),
+    ("supraf", 74, 74),
     ("supra0", 123, 124),
     ("test", 124, 124),
     ("testcd", 26, 26),
@@ -106,7 +107,7 @@ fn the_lattice_against_avl_on_its_samples() {
         compared += a.compared;
     }
     assert!(failures.is_empty(), "{failures:#?}");
-    assert_eq!((within, compared), (2653, 2717), "the totals of AGREEMENT");
+    assert_eq!((within, compared), (2727, 2791), "the totals of AGREEMENT");
 }
 
 /// Regression check: AVL's own prints at Mach 0.3 and 0.6 on the 737 and 0.5 on the square wing
