@@ -8,6 +8,7 @@
 use crate::error::{GeometryError, Result};
 use crate::naca::Naca4;
 use crate::spacing::Spacing;
+use crate::spline::{akima, ArcSpline};
 use std::fmt::Write as _;
 
 /// The shape of a wing section, in chord-normalised coordinates (leading edge at 0, trailing edge at 1).
@@ -49,16 +50,13 @@ impl Airfoil {
         }
     }
 
-    /// Mean-line slope $dy_c/dx$ at station `x`: closed form for NACA sections, a central
-    /// difference of the mean line (step 10⁻⁴, one-sided at the ends) for coordinates.
+    /// Mean-line slope $dy_c/dx$ at station `x`: closed form for NACA sections; for coordinates,
+    /// AVL's smooth slope of the splined outline's camber line
+    /// ([`CoordinateAirfoil::camber_slope`]).
     pub fn mean_line_slope(&self, x: f64) -> f64 {
         match self {
             Airfoil::Naca4(s) => s.mean_line_slope(x),
-            Airfoil::Coordinates(_) => {
-                let h = 1e-4;
-                let (a, b) = ((x - h).max(0.0), (x + h).min(1.0));
-                (self.mean_line(b) - self.mean_line(a)) / (b - a)
-            }
+            Airfoil::Coordinates(c) => c.camber_slope(x),
         }
     }
 
@@ -117,6 +115,8 @@ pub struct CoordinateAirfoil {
     pub name: String,
     upper: Vec<[f64; 2]>,
     lower: Vec<[f64; 2]>,
+    /// The camber line's slope at 50 even stations from 0 to 1 ([`CoordinateAirfoil::camber_slope`]).
+    slopes: Vec<[f64; 2]>,
 }
 
 impl CoordinateAirfoil {
@@ -164,7 +164,11 @@ impl CoordinateAirfoil {
             Ok(mapped)
         };
         let (upper, lower) = (normalise(upper)?, normalise(lower)?);
-        let airfoil = Self { name: name.trim().to_string(), upper, lower };
+        let slopes = camber_slopes(&upper, &lower, [0.0, 1.0]).ok_or_else(|| GeometryError::Coordinates {
+            line: 0,
+            message: "the outline cannot be splined (repeated or non-finite points)".into(),
+        })?;
+        let airfoil = Self { name: name.trim().to_string(), upper, lower, slopes };
         if airfoil.upper_at(0.5) < airfoil.lower_at(0.5) {
             return Err(GeometryError::Coordinates {
                 line: 0,
@@ -238,6 +242,27 @@ impl CoordinateAirfoil {
         Self::from_surfaces(name, &points[..nu], &points[nu..])
     }
 
+    /// The camber line's slope at station `x`, as AVL takes a coordinate file's (its `GETCAM`
+    /// and `AKIMA`): the outline splined in its arc length from trailing edge round the leading
+    /// edge (the spline's leftmost point) and back, the camber line the mean of its two sides at
+    /// 50 cosine-spaced stations, its slope from Akima's interpolation at 50 even stations, and
+    /// that slope interpolated by Akima's at `x`.
+    pub fn camber_slope(&self, x: f64) -> f64 {
+        let (xs, ys): (Vec<f64>, Vec<f64>) = self.slopes.iter().map(|p| (p[0], p[1])).unzip();
+        akima(&xs, &ys, x).0
+    }
+
+    /// The section as AVL reads `AFILE … X1 X2`: the camber slopes of the chord range from `x1` to
+    /// `x2` (fractions of the chord) taken as the whole section's.
+    pub fn with_chord_range(mut self, x1: f64, x2: f64) -> Result<Self> {
+        if !(x1.is_finite() && x2.is_finite() && x2 > x1) {
+            return Err(GeometryError::Coordinates { line: 0, message: format!("chord range {x1} … {x2} is empty") });
+        }
+        self.slopes = camber_slopes(&self.upper, &self.lower, [x1, x2])
+            .ok_or_else(|| GeometryError::Coordinates { line: 0, message: "the outline cannot be splined".into() })?;
+        Ok(self)
+    }
+
     /// Upper-surface ordinate at `x`, linear between the given points.
     pub fn upper_at(&self, x: f64) -> f64 {
         interpolate(&self.upper, x)
@@ -247,6 +272,43 @@ impl CoordinateAirfoil {
     pub fn lower_at(&self, x: f64) -> f64 {
         interpolate(&self.lower, x)
     }
+}
+
+/// The camber line's slopes of AVL's reading of a coordinate section ([`CoordinateAirfoil::camber_slope`])
+/// at 50 even stations of the chord range `[x1, x2]`, mapped onto 0 … 1. `None` if the outline
+/// cannot be splined.
+fn camber_slopes(upper: &[[f64; 2]], lower: &[[f64; 2]], [x1, x2]: [f64; 2]) -> Option<Vec<[f64; 2]>> {
+    const STATIONS: usize = 50;
+    // Trailing edge over the upper side to the leading edge, and back along the lower side.
+    let mut outline: Vec<[f64; 2]> = upper.iter().rev().copied().collect();
+    let same = |a: &[f64; 2], b: &[f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]) == 0.0;
+    let skip = usize::from(same(&lower[0], &upper[0]));
+    outline.extend(&lower[skip..]);
+    let curve = ArcSpline::new(&outline)?;
+    let (nose, end) = (curve.leftmost(), *curve.s.last()?);
+    let (x_le, y_le) = (curve.x(nose)[0], curve.y(nose)[0]);
+    let x_te = 0.5 * (outline[0][0] + outline[outline.len() - 1][0]);
+    let chord = x_te - x_le;
+    if !(chord > 0.0) {
+        return None;
+    }
+    // The camber line at cosine-spaced stations, normalised to unit chord from the leading edge.
+    let last = (STATIONS - 1) as f64;
+    let (mut xc, mut yc) = (vec![0.0], vec![y_le / chord]);
+    for i in 1..STATIONS {
+        let x = x_le + chord * 0.5 * (1.0 - (std::f64::consts::PI * i as f64 / last).cos());
+        let (su, sl) = (curve.at_x(x, 0.0, nose), curve.at_x(x, nose, end));
+        xc.push((x - x_le) / chord);
+        yc.push(0.5 * (curve.y(su)[0] + curve.y(sl)[0]) / chord);
+    }
+    let points: Vec<[f64; 2]> = (0..STATIONS)
+        .map(|i| {
+            let f = x1 + (x2 - x1) * i as f64 / last;
+            let x = xc[0] + f * (xc[STATIONS - 1] - xc[0]);
+            [i as f64 / last, akima(&xc, &yc, x).1]
+        })
+        .collect();
+    points.iter().flatten().all(|v| v.is_finite()).then_some(points)
 }
 
 /// Piecewise-linear interpolation in points sorted by x, held constant beyond the ends.

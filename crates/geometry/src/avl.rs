@@ -441,10 +441,15 @@ impl Parser<'_> {
             }
             "AFIL" => {
                 let (l, rest) = self.next_line("an airfoil file name")?;
-                let (file, _) = file_name(l, &rest)?;
+                let (file, range) = file_name(l, &rest)?;
                 let path = self.folder.map_or_else(|| Path::new(&file).to_path_buf(), |f| f.join(&file));
                 let text = std::fs::read_to_string(&path).map_err(|e| error(l, format!("{}: {e}", path.display())))?;
-                let airfoil = CoordinateAirfoil::parse_dat(&text).map_err(|e| error(l, e.to_string()))?;
+                let mut airfoil = CoordinateAirfoil::parse_dat(&text).map_err(|e| error(l, e.to_string()))?;
+                // `X1 X2`: the camber of that chord range taken as the section's, as AVL takes it.
+                if !range.is_empty() {
+                    let x = list_numbers(l, &range, "X1 X2", 2)?;
+                    airfoil = airfoil.with_chord_range(x[0], x[1]).map_err(|e| error(l, e.to_string()))?;
+                }
                 block.sections[k].0.airfoil = Airfoil::Coordinates(airfoil);
             }
             "AIRF" => {

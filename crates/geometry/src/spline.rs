@@ -174,6 +174,68 @@ impl ArcSpline {
     }
 }
 
+/// Akima's interpolation (Akima 1970, *J. ACM* 17(4)) of the points `(xs, ys)`, `xs` increasing,
+/// at `x`: the value and the slope. Each point's slope is the secants' weighted mean
+/// $t = (|d_4 - d_3| d_2 + |d_2 - d_1| d_3)/(|d_4 - d_3| + |d_2 - d_1|)$ (the plain mean where both
+/// weights vanish), each interval a cubic in Hermite form; beyond the ends the secants continue
+/// linearly ($d_{n+1} = 2d_n - d_{n-1}$), the quadratic extrapolation AVL's `AKIMA` uses too. One
+/// point gives its value; two a line.
+pub fn akima(xs: &[f64], ys: &[f64], x: f64) -> (f64, f64) {
+    let n = xs.len().min(ys.len());
+    if n == 0 {
+        return (0.0, 0.0);
+    }
+    if n == 1 || xs[n - 1] <= xs[0] {
+        return (ys[0], 0.0);
+    }
+    // The interval [i, i+1] holding x (the first or last beyond the ends).
+    let i = xs[..n].partition_point(|&v| v <= x).clamp(1, n - 1) - 1;
+    // Secant k is of interval [k, k+1], for k = i−2 … i+2, continued linearly past the data.
+    let secant = |k: isize| -> Option<f64> {
+        (k >= 0 && (k as usize) + 1 < n).then(|| {
+            let k = k as usize;
+            (ys[k + 1] - ys[k]) / (xs[k + 1] - xs[k])
+        })
+    };
+    let mut d = [0.0; 5];
+    let i = i as isize;
+    d[2] = secant(i).expect("the interval of x");
+    d[3] = secant(i + 1).unwrap_or(if n == 2 { d[2] } else { f64::NAN });
+    d[1] = secant(i - 1).unwrap_or(if n == 2 { d[2] } else { f64::NAN });
+    if d[3].is_nan() {
+        d[3] = 2.0 * d[2] - d[1];
+    }
+    if d[1].is_nan() {
+        d[1] = 2.0 * d[2] - d[3];
+    }
+    d[4] = secant(i + 2).unwrap_or(2.0 * d[3] - d[2]);
+    d[0] = secant(i - 2).unwrap_or(2.0 * d[1] - d[2]);
+    let slope_at = |d1: f64, d2: f64, d3: f64, d4: f64| {
+        let (a, b) = ((d4 - d3).abs(), (d2 - d1).abs());
+        if a + b > 0.0 {
+            (a * d2 + b * d3) / (a + b)
+        } else {
+            0.5 * (d2 + d3)
+        }
+    };
+    let (t0, t1) = (slope_at(d[0], d[1], d[2], d[3]), slope_at(d[1], d[2], d[3], d[4]));
+    let k = i as usize;
+    let h = xs[k + 1] - xs[k];
+    let u = (x - xs[k]) / h;
+    let (y0, y1) = (ys[k], ys[k + 1]);
+    let (u2, u3) = (u * u, u * u * u);
+    let value = (2.0 * u3 - 3.0 * u2 + 1.0) * y0
+        + (u3 - 2.0 * u2 + u) * h * t0
+        + (-2.0 * u3 + 3.0 * u2) * y1
+        + (u3 - u2) * h * t1;
+    let slope = ((6.0 * u2 - 6.0 * u) * y0
+        + (3.0 * u2 - 4.0 * u + 1.0) * h * t0
+        + (-6.0 * u2 + 6.0 * u) * y1
+        + (3.0 * u2 - 2.0 * u) * h * t1)
+        / h;
+    (value, slope)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -192,6 +254,23 @@ mod tests {
             assert_relative_eq!(d, -2.0 + t, epsilon = 1e-11);
             assert_relative_eq!(dd, 1.0, epsilon = 1e-10);
         }
+    }
+
+    /// Akima's interpolation reproduces a line and a parabola's interior, passes through its
+    /// points, and continues a parabola beyond the data (its secants extended linearly).
+    #[test]
+    fn akima_through_its_points() {
+        let xs: Vec<f64> = (0..8).map(|i| f64::from(i) * 0.5).collect();
+        let line: Vec<f64> = xs.iter().map(|x| 2.0 * x - 1.0).collect();
+        let (v, d) = akima(&xs, &line, 1.3);
+        assert_relative_eq!(v, 1.6, epsilon = 1e-12);
+        assert_relative_eq!(d, 2.0, epsilon = 1e-12);
+        let parabola: Vec<f64> = xs.iter().map(|x| x * x).collect();
+        for (x, y) in xs.iter().zip(&parabola) {
+            assert_relative_eq!(akima(&xs, &parabola, *x).0, *y, epsilon = 1e-12);
+        }
+        assert_relative_eq!(akima(&xs, &parabola, 1.75).0, 1.75 * 1.75, epsilon = 1e-2);
+        assert_relative_eq!(akima(&xs, &parabola, 3.5).1, 7.0, epsilon = 1e-9);
     }
 
     /// A repeated point is a corner: the straight side beyond it stays straight.

@@ -126,12 +126,16 @@ pub fn body_to_stability(alpha: f64, v: Vector3<f64>) -> Vector3<f64> {
 }
 
 /// The normals the tangency condition sees under the flow's control deflections: each control's
-/// panels turned about its hinge axis by gain · δ (AVL's model of a deflected surface: the geometry
-/// stays, the boundary condition turns). An error for a deflection of a control `groups` lacks.
+/// panels turned about its hinge axis $\mathbf h$ by gain · δ (AVL's model of a deflected surface:
+/// the geometry stays, the boundary condition turns), exactly, or with `linear` to first order
+/// as AVL turns them, $\mathbf n + g\delta\,\mathbf h\times\mathbf n$ (its `ENC_D`: the answer linear in δ;
+/// at 13° of elevator the two differ by 1 % in the surface's effect). An error for a deflection
+/// of a control `groups` lacks.
 pub fn deflected_normals(
     normals: impl Iterator<Item = Vector3<f64>>,
     groups: &[ControlGroup],
     flow: &FlowCondition,
+    linear: bool,
 ) -> Result<Vec<Vector3<f64>>> {
     if let Some(name) = flow.controls.keys().find(|name| !groups.iter().any(|g| &g.name == *name)) {
         return Err(PanelError::UnknownControl(name.clone()));
@@ -141,8 +145,13 @@ pub fn deflected_normals(
         let delta = flow.controls.get(&group.name).copied().unwrap_or(0.0);
         if delta != 0.0 {
             for c in &group.panels {
-                normals[c.panel] =
-                    Rotation3::from_axis_angle(&Unit::new_normalize(c.axis), c.gain * delta) * normals[c.panel];
+                let axis = Unit::new_normalize(c.axis);
+                let n = normals[c.panel];
+                normals[c.panel] = if linear {
+                    n + c.gain * delta * axis.cross(&n)
+                } else {
+                    Rotation3::from_axis_angle(&axis, c.gain * delta) * n
+                };
             }
         }
     }

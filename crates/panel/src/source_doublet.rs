@@ -284,7 +284,8 @@ impl PanelMethod {
         let n = self.len();
         let reference = self.reference.point;
         let onset: Vec<Vector3<f64>> = self.frames.iter().map(|f| flow.onset(&f.centre, &reference)).collect();
-        let normals = crate::flow::deflected_normals(self.frames.iter().map(|f| f.normal), &self.mesh.controls, flow)?;
+        let normals =
+            crate::flow::deflected_normals(self.frames.iter().map(|f| f.normal), &self.mesh.controls, flow, false)?;
         // σ = −n·V for outward normals and the source potential −σ/4πr (see the module docs).
         let sigma = DVector::from_iterator(n, normals.iter().zip(&onset).map(|(normal, v)| -normal.dot(v)));
         let mu = self.doublets(&sigma);

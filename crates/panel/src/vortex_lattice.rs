@@ -80,6 +80,16 @@ pub struct VlmOptions {
     pub use_symmetry: bool,
     /// Add the forces on the trailing legs' parts on the surface (AVL's default).
     pub leg_forces: bool,
+    /// Take each leg's part on the surface as AVL does: one straight piece along x from the bound
+    /// vortex to the trailing edge, its force (with the onset at its middle) acting there (AVL's
+    /// `SFFORC`). Otherwise the leg is one piece per panel along the strip's edge, each with its
+    /// own onset and arm: the same force in a uniform onset, and the exact moment of the force
+    /// that rotation spreads along a long chord (on the 737 sample's 124-inch fuselage plates the
+    /// two differ by a factor of two in the cross-coupling rate derivatives $C_{nq}$ and $C_{mr}$).
+    pub legs_as_avl: bool,
+    /// Turn the controls' normals to first order in the deflection, as AVL does
+    /// ([`crate::flow::deflected_normals`]), rather than by the exact rotation.
+    pub linear_controls: bool,
     /// The most memory the dense matrices may take, bytes (the machine's memory caps it).
     pub memory_limit: u64,
     /// Keep the velocity every horseshoe induces at every force point (three more n × n matrices,
@@ -106,6 +116,8 @@ impl Default for VlmOptions {
             core: VortexCore::DEFAULT,
             use_symmetry: true,
             leg_forces: true,
+            legs_as_avl: false,
+            linear_controls: false,
             memory_limit: DEFAULT_MEMORY_LIMIT,
             store_force_influence: false,
             mach: 0.0,
@@ -114,9 +126,11 @@ impl Default for VlmOptions {
 }
 
 impl VlmOptions {
-    /// AVL's model: its core ([`VortexCore::Avl`] with 0.25) and the leg forces, with the split.
+    /// AVL's model: its core ([`VortexCore::Avl`] with 0.25), its leg forces
+    /// ([`VlmOptions::legs_as_avl`]) and its linear controls ([`VlmOptions::linear_controls`]),
+    /// with the split.
     pub fn avl() -> Self {
-        Self { core: VortexCore::Avl(0.25), ..Self::default() }
+        Self { core: VortexCore::Avl(0.25), legs_as_avl: true, linear_controls: true, ..Self::default() }
     }
 
     /// These options with the symmetric split on or off.
@@ -211,8 +225,11 @@ impl Horseshoes {
         // AVL softens the bound segments' end distances by the core. Within a component the core
         // is 10⁻⁴ of the vortex's span, so the softening changes no digit there and is skipped.
         let soft = s.core2[1] > s.core2[0] && components.iter().any(|&c| c != s.component);
+        // Every strip's horseshoes run to infinity; a strip without a wake (AVL's NOWAKE) instead
+        // holds its total circulation to zero ([`Horseshoes::columns`]), so their legs cancel
+        // beyond its trailing edge.
         let shape =
-            kernel::StripShape { left: &s.kernel_left, right: &s.kernel_right, wake: s.wake, straight: s.straight };
+            kernel::StripShape { left: &s.kernel_left, right: &s.kernel_right, wake: true, straight: s.straight };
         kernel::strip(shape, targets, &cores, soft, scratch, tolerance)
     }
 
@@ -266,7 +283,23 @@ impl Horseshoes {
                     .copy_from_slice(&values[k * m..(k + 1) * m]);
             }
         }
+        // A strip that sheds no wake trades its trailing-edge tangency for a zero total
+        // circulation (AVL's NOWAKE), so that its horseshoes' legs cancel beyond it.
+        for (a, &j) in targets.iter().enumerate() {
+            if let Some(strip) = self.without_equation(lattice, j) {
+                for i in 0..n {
+                    matrix[(a, i)] = if strip.contains(&i) { 1.0 } else { 0.0 };
+                }
+            }
+        }
         Ok(matrix)
+    }
+
+    /// The panels of the strip whose trailing-edge panel `j` is, when that strip sheds no wake
+    /// (its row holds the strip's total circulation to zero instead of tangency).
+    fn without_equation(&self, lattice: &Lattice, j: usize) -> Option<std::ops::Range<usize>> {
+        let strip = &lattice.strips[lattice.panels[j].strip];
+        (!self.strips[lattice.panels[j].strip].wake && strip.panels.end == j + 1).then(|| strip.panels.clone())
     }
 
     /// The full influence matrix.
@@ -337,6 +370,8 @@ pub struct VortexLattice {
     horseshoes: Horseshoes,
     system: System,
     leg_forces: bool,
+    legs_as_avl: bool,
+    linear_controls: bool,
     /// The velocity of every horseshoe at each force point of [`VortexLattice::force_targets`]
     /// (a target's horseshoes after another's), when the options keep it.
     force_influence: Option<Vec<Vector3<f64>>>,
@@ -475,6 +510,8 @@ impl VortexLattice {
             horseshoes,
             system,
             leg_forces: options.leg_forces,
+            legs_as_avl: options.legs_as_avl,
+            linear_controls: options.linear_controls,
             force_influence: None,
             bodies: None,
         };
@@ -588,7 +625,13 @@ impl VortexLattice {
 
     /// The panel normals with the flow's control deflections applied.
     fn deflected_normals(&self, flow: &FlowCondition) -> Result<Vec<Vector3<f64>>> {
-        crate::flow::deflected_normals(self.lattice.panels.iter().map(|p| p.normal), &self.lattice.controls, flow)
+        let linear = self.linear_controls;
+        crate::flow::deflected_normals(
+            self.lattice.panels.iter().map(|p| p.normal),
+            &self.lattice.controls,
+            flow,
+            linear,
+        )
     }
 
     /// Solves for one flow condition.
@@ -762,6 +805,9 @@ impl VortexLattice {
     ) -> Mat<f64> {
         let panels = &self.lattice.panels;
         Mat::from_fn(self.len(), 1 + variables.len(), |j, c| {
+            if self.horseshoes.without_equation(&self.lattice, j).is_some() {
+                return 0.0;
+            }
             let p = &panels[j].control_point;
             let surface_velocity = motion.map_or(Vector3::zeros(), |m| m.control(j));
             // A surface that does not see the freestream's angles and rates (AVL's NOALBE) feels
@@ -780,7 +826,12 @@ impl VortexLattice {
                     .panels
                     .iter()
                     .filter(|cp| cp.panel == j)
-                    .map(|cp| -air.dot(&(cp.gain * cp.axis.normalize().cross(&normals[j]))))
+                    // The normal's rate: the hinge turns the deflected normal (or, to first
+                    // order, the undeflected one).
+                    .map(|cp| {
+                        let n = if self.linear_controls { panels[j].normal } else { normals[j] };
+                        -air.dot(&(cp.gain * cp.axis.normalize().cross(&n)))
+                    })
                     .sum(),
                 v => {
                     let rate = if sees { onset.rate(v, p) } else { Vector3::zeros() };
@@ -877,6 +928,15 @@ impl VortexLattice {
             Some(motion) if m < n => motion.bound(strip.first + m)[side],
             Some(motion) => motion.trailing(strip.first + n - 1)[side],
         };
+        if self.legs_as_avl {
+            // One piece along x a leg, from the bound vortex's end to the trailing edge.
+            let piece = |from: Vector3<f64>, to: Vector3<f64>| Vector3::new(0.5 * (from.x + to.x), from.y, from.z);
+            let (l0, ln, r0, rn) = (strip.left[row], strip.left[n], strip.right[row], strip.right[n]);
+            return vec![
+                (piece(l0, ln), Vector3::new(l0.x - ln.x, 0.0, 0.0), 0.5 * (edge(row, 0) + edge(n, 0))),
+                (piece(r0, rn), Vector3::new(rn.x - r0.x, 0.0, 0.0), 0.5 * (edge(row, 1) + edge(n, 1))),
+            ];
+        }
         let mut pieces = Vec::with_capacity(2 * (n - row));
         for m in row..n {
             let (l0, l1, r0, r1) = (strip.left[m], strip.left[m + 1], strip.right[m], strip.right[m + 1]);

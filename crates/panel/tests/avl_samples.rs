@@ -61,26 +61,26 @@ const AGREEMENT: [(&str, usize, usize); 30] = [
     ("al", 100, 100),
     ("allegro", 100, 100),
     ("asond", 112, 112),
-    ("b737", 117, 136),
+    ("b737", 133, 136),
     ("bd", 100, 100),
     ("bd2", 100, 100),
-    ("d81", 132, 136),
-    ("d81t", 132, 136),
+    ("d81", 136, 136),
+    ("d81t", 136, 136),
     ("ellip", 44, 44),
     ("ellip2", 28, 28),
     ("h", 88, 88),
     ("h6", 76, 76),
     ("hershey", 87, 88),
     ("longwing", 14, 14),
-    ("ow", 41, 75),
+    ("ow", 75, 75),
     ("plane", 112, 112),
     ("sample", 76, 76),
     ("square", 76, 76),
     ("sub", 100, 100),
     ("supergee", 124, 124),
-    ("supra", 123, 124),
+    ("supra", 124, 124),
     ("supraf", 74, 74),
-    ("supra0", 123, 124),
+    ("supra0", 124, 124),
     ("test", 124, 124),
     ("testcd", 26, 26),
     ("testdes", 26, 26),
@@ -107,15 +107,15 @@ fn the_lattice_against_avl_on_its_samples() {
         compared += a.compared;
     }
     assert!(failures.is_empty(), "{failures:#?}");
-    assert_eq!((within, compared), (2727, 2791), "the totals of AGREEMENT");
+    assert_eq!((within, compared), (2787, 2791), "the totals of AGREEMENT");
 }
 
 /// Regression check: AVL's own prints at Mach 0.3 and 0.6 on the 737 and 0.5 on the square wing
 /// (`NAME_machM_alphaA_betaB.txt`, made by `make_reference.sh` through AVL's `MN`), quantities
 /// within 1 % or 0.002 of AVL's, recorded from this code, beside the same files at Mach 0
-/// (b737 117 of 136, square 76 of 76).
+/// (b737 133 of 136, square 76 of 76).
 const MACH_AGREEMENT: [(&str, &str, usize, usize); 3] =
-    [("b737", "0.3", 117, 136), ("b737", "0.6", 116, 136), ("square", "0.5", 76, 76)];
+    [("b737", "0.3", 133, 136), ("b737", "0.6", 132, 136), ("square", "0.5", 76, 76)];
 
 #[test]
 fn prandtl_glauert_against_avl() {
@@ -126,6 +126,9 @@ fn prandtl_glauert_against_avl() {
         for (alpha, beta) in CONDITIONS {
             let file = folder().join(format!("{name}_mach{mach}_alpha{alpha}_beta{beta}.txt"));
             a.add(against_avl_print(&geometry, &std::fs::read_to_string(file).unwrap()).unwrap());
+        }
+        if std::env::var("PROBE").is_ok() {
+            eprintln!("{name} at {mach}: {} of {}: {:?}", a.within, a.compared, a.outside);
         }
         if a.within < recorded || a.compared != count {
             failures.push(format!(
@@ -273,24 +276,12 @@ fn avl_run_solutions(name: &str) -> Vec<AvlRunSolution> {
 
 /// AVL's run cases of its sample files (`NAME.run`, solved by AVL into `NAME_run.txt`), solved here
 /// about each case's centre of gravity, case by case: CL within 0.5 %, and α, β and every control
-/// within the file's bound, degrees. Where the bound is AVL's own 0.02° the file agrees as the
-/// run-case work asks; the wider bounds are regression checks recorded from this code (vanilla at
-/// large sideslip; supra0's and supra's 1.5 % higher lift; bd's elevator in its steepest banked
-/// turns, 0.28° at 60° of bank).
+/// within 0.02°, as the run-case work asks: every case of the nine files (vanilla up to 20° of
+/// sideslip, bd's banked turns to 60°, the body sailplanes with their pods).
 #[test]
 fn run_cases_are_avls() {
-    let bounds = [
-        ("plane", 0.02, 0.02),
-        ("supergee", 0.02, 0.02),
-        ("test", 0.02, 0.02),
-        ("ttest", 0.02, 0.02),
-        ("vanilla", 0.15, 0.15),
-        ("supra0", 0.06, 0.02),
-        ("bd", 0.02, 0.3),
-        ("bd2", 0.02, 0.06),
-        ("supra", 0.06, 0.01),
-    ];
-    for (name, angle, control) in bounds {
+    let (angle, control) = (0.02, 0.02);
+    for name in ["plane", "supergee", "test", "ttest", "vanilla", "supra0", "bd", "bd2", "supra"] {
         let geometry = AvlGeometry::read(&folder().join(format!("{name}.avl"))).unwrap();
         let text = std::fs::read_to_string(folder().join(format!("{name}.run"))).unwrap();
         let cases = morph_geometry::parse_run_cases(&text).unwrap();
