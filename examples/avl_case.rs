@@ -16,7 +16,14 @@
 //! cargo run --release --example avl_case -- FILE.avl --run FILE.run [--case N]
 //! cargo run --release --example avl_case -- FILE.avl --mass FILE.mass --velocity V --modes \
 //!     [--apparent-mass | --apparent-mass-as-avl] [--elevator NAME]
+//! cargo run --release --example avl_case -- FILE.avl --mass FILE.mass --run FILE.run [--case N] --modes \
+//!     [--apparent-mass-as-avl]
 //! ```
+//!
+//! `--mach M` sets the Mach number of the Prandtl–Glauert correction (default: the file's; AVL
+//! 3.32's own `OPER` starts at 0 whatever the file says). A file's bodies are modelled as AVL models
+//! them and reported under `bodies` (each one's share of the loads); its `CDCL` polars give the
+//! strips' viscous drag (`CDvis`).
 //!
 //! With `--modes` it trims level flight (flight-path angle 0) at the airspeed `V`, m/s, with the
 //! elevator (the control named by `--elevator`, or the first whose name contains "elev"), using
@@ -27,11 +34,14 @@
 //! `oscillatory` where no name fits. `--apparent-mass` adds the surfaces' flat-plate apparent mass
 //! and inertia (the full matrix about the centre of gravity); `--apparent-mass-as-avl` adds AVL's
 //! block-diagonal version of it, as AVL's `MODE` does. The module's documentation says what
-//! differs from AVL.
+//! differs from AVL. With `--run FILE.run [--case N]` instead of `--velocity`, the modes are those
+//! about run case N (default 1) as AVL's `MODE` takes it: the case solved and linearised as it
+//! stands (its lift need not carry the weight), at its velocity, elevation and bank, with the
+//! case's own mass and inertia.
 //!
 //! A file that cannot be read prints the reason (with its line) and exits with code 2.
 
-use morph_dynamics::control::level::level_flight;
+use morph_dynamics::control::level::{level_flight, modes_about};
 use morph_dynamics::control::modes::ModeKind;
 use morph_dynamics::control::trim::{TrimBounds, TrimTarget};
 use morph_dynamics::dynamics::aero::AeroInput;
@@ -39,7 +49,9 @@ use morph_dynamics::dynamics::morph::MorphState;
 use morph_dynamics::geometry::{parse_run_cases, AvlGeometry, AvlMass, SurfaceMesh};
 use morph_dynamics::panel::avl_names::{five, with_avl_profile_drag, with_avl_profile_drag_slope};
 use morph_dynamics::panel::avl_run::solve_avl_run_case;
-use morph_dynamics::panel::flight::avl::{apparent_mass, avl_aircraft, ApparentMass, TRIM_ALPHA, TRIM_ELEVATOR};
+use morph_dynamics::panel::flight::avl::{
+    apparent_mass, avl_aircraft, run_case_state, ApparentMass, TRIM_ALPHA, TRIM_ELEVATOR,
+};
 use morph_dynamics::panel::source_doublet::{PanelMethod, PanelOptions};
 use morph_dynamics::panel::{avl_model, FlowCondition, ResolutionWarning, StabilityDerivatives, MAX_MACH};
 use std::path::PathBuf;
@@ -105,8 +117,8 @@ fn arguments() -> Result<Arguments, String> {
         }
     }
     let file = file.ok_or("usage: avl_case FILE.avl [--alpha DEG] [--beta DEG]")?;
-    if modes && (mass.is_none() || velocity.is_none()) {
-        return Err("--modes needs --mass FILE.mass and --velocity V".into());
+    if modes && (mass.is_none() || (velocity.is_none() && run.is_none())) {
+        return Err("--modes needs --mass FILE.mass and --velocity V (or --run FILE.run [--case N])".into());
     }
     if modes && panel {
         return Err("--modes runs the vortex lattice only".into());
@@ -147,6 +159,9 @@ fn run() -> Result<String, String> {
     let flow = FlowCondition { beta: args.beta, ..FlowCondition::new(1.0, args.alpha) };
     if args.panel {
         return panel(&geometry, &flow, start);
+    }
+    if let (true, Some(file), Some(run)) = (args.modes, &args.mass, &args.run) {
+        return modes_at_run_case(&geometry, file, run, args.case.unwrap_or(1), &args);
     }
     if let Some(run) = &args.run {
         return run_cases(&geometry, run, args.case);
@@ -283,6 +298,51 @@ fn strip_table(geometry: &AvlGeometry, strips: &[morph_dynamics::panel::StripLoa
     format!("[{}]", rows.join(", "))
 }
 
+/// The modes about run case `number` of `run` as AVL's `MODE` takes them: the case solved and
+/// linearised as it stands, at its velocity, elevation and bank, with its own mass properties.
+fn modes_at_run_case(
+    geometry: &AvlGeometry,
+    file: &std::path::Path,
+    run: &std::path::Path,
+    number: usize,
+    args: &Arguments,
+) -> Result<String, String> {
+    let text = std::fs::read_to_string(run).map_err(|e| format!("{}: {e}", run.display()))?;
+    let cases = parse_run_cases(&text).map_err(|e| format!("{}: {e}", run.display()))?;
+    let case = cases
+        .iter()
+        .find(|c| c.number == number)
+        .ok_or_else(|| format!("{}: no run case {number} (the file has {})", run.display(), cases.len()))?;
+    let mass = AvlMass::read(file).map_err(|e| format!("{}: {e}", file.display()))?.as_in_run_case(case);
+    let aircraft = avl_aircraft(geometry, &mass, args.elevator.as_deref()).map_err(|e| e.to_string())?;
+    let (state, controls) = run_case_state(geometry, &aircraft, case).map_err(|e| e.to_string())?;
+    let added = args.apparent_mass.map(|model| apparent_mass(&aircraft.aero, &mass, model));
+    let (_, modes) = modes_about(&aircraft, &state, &controls, 0.0, added.as_ref()).map_err(|e| e.to_string())?;
+    let velocity = state.fixed_rows::<3>(0).norm();
+    Ok(format!(
+        "{{\"case\": {number}, \"alpha_deg\": {}, \"elevator_deg\": {}, \"elevator\": \"{}\", \"velocity\": {velocity}, \"modes\": [{}]}}",
+        state[2].atan2(state[0]).to_degrees(),
+        controls.elevator.to_degrees(),
+        aircraft.aero.elevator().replace('"', "'"),
+        mode_entries(&modes)
+    ))
+}
+
+/// Each mode's eigenvalues as JSON objects, both members of a complex pair.
+fn mode_entries(modes: &[morph_dynamics::control::modes::Mode]) -> String {
+    let mut entries = Vec::new();
+    for m in modes {
+        // The contract names a root at the origin `real` too.
+        let name = if m.kind == ModeKind::Neutral { "real" } else { m.kind.name() };
+        let e = m.eigenvalue;
+        let members = if e.im != 0.0 { vec![e, e.conj()] } else { vec![e] };
+        for z in members {
+            entries.push(format!("{{\"name\": \"{name}\", \"re\": {}, \"im\": {}}}", z.re, z.im));
+        }
+    }
+    entries.join(", ")
+}
+
 /// Level-flight trim and modes.
 fn modes(geometry: &AvlGeometry, file: &std::path::Path, velocity: f64, args: &Arguments) -> Result<String, String> {
     let mass = AvlMass::read(file).map_err(|e| format!("{}: {e}", file.display()))?;
@@ -312,23 +372,13 @@ fn modes(geometry: &AvlGeometry, file: &std::path::Path, velocity: f64, args: &A
     )
     .map_err(|e| e.to_string())?;
     let lift_coefficient = aircraft.aero.lift_coefficient(&input).map_err(|e| e.to_string())?;
-    let mut entries = Vec::new();
-    for m in &flight.modes {
-        // The contract names a root at the origin `real` too.
-        let name = if m.kind == ModeKind::Neutral { "real" } else { m.kind.name() };
-        let e = m.eigenvalue;
-        let members = if e.im != 0.0 { vec![e, e.conj()] } else { vec![e] };
-        for z in members {
-            entries.push(format!("{{\"name\": \"{name}\", \"re\": {}, \"im\": {}}}", z.re, z.im));
-        }
-    }
     Ok(format!(
         "{{\"alpha_deg\": {}, \"elevator_deg\": {}, \"CL\": {}, \"elevator\": \"{}\", \"velocity\": {velocity}, \"modes\": [{}]}}",
         flight.trim.alpha.to_degrees(),
         flight.trim.controls.elevator.to_degrees(),
         lift_coefficient,
         aircraft.aero.elevator().replace('"', "'"),
-        entries.join(", ")
+        mode_entries(&flight.modes)
     ))
 }
 

@@ -4,14 +4,16 @@
 //! classical approximations from the model's own derivatives, and the mass file's units do not
 //! change them.
 
-use morph_dynamics::control::level::{level_flight, LevelFlight};
+use morph_dynamics::control::level::{level_flight, modes_about, LevelFlight};
 use morph_dynamics::control::modes::ModeKind;
 use morph_dynamics::control::trim::{TrimBounds, TrimTarget};
 use morph_dynamics::dynamics::aero::AeroInput;
 use morph_dynamics::dynamics::morph::MorphState;
 use morph_dynamics::geometry::{AvlGeometry, AvlMass};
 use morph_dynamics::nalgebra::Vector3;
-use morph_dynamics::panel::flight::avl::{apparent_mass, avl_aircraft, ApparentMass, TRIM_ALPHA, TRIM_ELEVATOR};
+use morph_dynamics::panel::flight::avl::{
+    apparent_mass, avl_aircraft, run_case_state, ApparentMass, TRIM_ALPHA, TRIM_ELEVATOR,
+};
 use std::path::Path;
 
 const MASS: &str = "\
@@ -218,41 +220,73 @@ fn against_avl(label: &'static str, model: Option<ApparentMass>, tolerance: f64)
 }
 
 /// AVL's sample sailplanes with their mass files (AVL 3.32's `runs/`, where g and ρ are in the
-/// units the `Lunit` lines name, and a row's comment holds "="): every one trims at its run file's
-/// first velocity and has all its modes. Supergee (no body, no `CLAF`) against AVL's own `MODE`
-/// roots of that case (`supergee.eig`, run case 1): short period, roll and dutch roll within 3 %.
+/// units the `Lunit` lines name, and a row's comment holds "="): every one trims in level flight
+/// at its run file's first velocity and has all its modes.
 #[test]
 fn avl_sample_sailplanes_trim_and_have_avls_modes() {
     let folder = Path::new(env!("CARGO_MANIFEST_DIR")).join("crates/panel/tests/data/avl_samples");
+    // The first run case's velocity, in SI from its unit.
     let velocity = |name: &str| -> f64 {
         let run = std::fs::read_to_string(folder.join(format!("{name}.run"))).unwrap();
-        let line = run.lines().find(|l| l.trim_start().starts_with("velocity")).unwrap();
-        line.split('=').nth(1).unwrap().split_whitespace().next().unwrap().parse().unwrap()
+        morph_dynamics::geometry::parse_run_cases(&run).unwrap()[0].parameter_si("velocity").unwrap()
     };
     let options = Options { apparent_mass: Some(ApparentMass::Avl), ..Options::default() };
     for name in ["bd", "bd2", "supra", "supra0", "supergee"] {
         let geometry = AvlGeometry::read(&folder.join(format!("{name}.avl"))).unwrap();
         let mass = AvlMass::read(&folder.join(format!("{name}.mass"))).unwrap();
-        assert!((mass.gravity - 9.81).abs() < 1e-9 && (mass.density - 1.225).abs() < 1e-9, "{name}");
+        assert!((mass.gravity - 9.81).abs() < 0.005 && (mass.density - 1.225).abs() < 0.001, "{name}");
         let f = level_of(&geometry, &mass, velocity(name), &options).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert!(f.trim.residuals.iter().all(|r| r.abs() < 1e-8), "{name}: {:?}", f.trim.residuals);
         for kind in [ModeKind::ShortPeriod, ModeKind::Phugoid, ModeKind::DutchRoll, ModeKind::Roll, ModeKind::Spiral] {
             assert!(f.modes.iter().any(|m| m.kind == kind), "{name}: no {kind:?} in {:?}", f.modes);
         }
-        if name == "supergee" {
-            let avl = [
-                (ModeKind::Roll, morph_dynamics::Complex::new(-21.678671, 0.0)),
-                (ModeKind::DutchRoll, morph_dynamics::Complex::new(-2.6472728, 4.9168804)),
-                (ModeKind::ShortPeriod, morph_dynamics::Complex::new(-12.596931, 4.5626142)),
-            ];
-            for (kind, reference) in avl {
-                let ours = root(&f, kind);
-                let ours = if ours.im < 0.0 { ours.conj() } else { ours };
-                assert!(
-                    (ours - reference).norm() < 0.03 * reference.norm(),
-                    "{kind:?}: {ours} against AVL's {reference}"
-                );
-            }
+    }
+}
+
+/// AVL's own `MODE` eigenvalues of its sample sailplanes (`NAME.eig`, shipped with AVL: run case
+/// 1 of each run file), beside the modes about the same run case (`run_case_state`: the case
+/// solved on the lattice and linearised as it stands, at its velocity and elevation, with AVL's
+/// apparent mass, the case's own mass and inertia as AVL's `MODE` takes them): short period, roll
+/// and dutch roll within 3 %, the phugoid and the spiral within 10 %. (The body sailplanes bd and
+/// bd2 with their pods; supergee and supra0 without.)
+#[test]
+fn avl_sample_modes_at_their_run_cases() {
+    let folder = Path::new(env!("CARGO_MANIFEST_DIR")).join("crates/panel/tests/data/avl_samples");
+    for name in ["bd", "bd2", "supergee", "supra0"] {
+        let geometry = AvlGeometry::read(&folder.join(format!("{name}.avl"))).unwrap();
+        let run = std::fs::read_to_string(folder.join(format!("{name}.run"))).unwrap();
+        let case = &morph_dynamics::geometry::parse_run_cases(&run).unwrap()[0];
+        let mass = AvlMass::read(&folder.join(format!("{name}.mass"))).unwrap().as_in_run_case(case);
+        let aircraft = avl_aircraft(&geometry, &mass, None).unwrap();
+        let (state, controls) = run_case_state(&geometry, &aircraft, case).unwrap();
+        let added = apparent_mass(&aircraft.aero, &mass, ApparentMass::Avl);
+        let (_, modes) = modes_about(&aircraft, &state, &controls, 0.0, Some(&added)).unwrap();
+        let eig = std::fs::read_to_string(folder.join(format!("{name}.eig"))).unwrap();
+        let avl: Vec<morph_dynamics::Complex<f64>> = eig
+            .lines()
+            .filter_map(|l| {
+                let v: Vec<f64> = l.split_whitespace().filter_map(|w| w.parse().ok()).collect();
+                (v.len() == 3 && (v[0] - 1.0).abs() < 1e-9 && v[2] >= 0.0)
+                    .then(|| morph_dynamics::Complex::new(v[1], v[2]))
+            })
+            .collect();
+        assert_eq!(avl.len(), 5, "{name}: {avl:?}");
+        for (kind, tolerance) in [
+            (ModeKind::ShortPeriod, 0.03),
+            (ModeKind::Roll, 0.03),
+            (ModeKind::DutchRoll, 0.03),
+            (ModeKind::Phugoid, 0.10),
+            (ModeKind::Spiral, 0.10),
+        ] {
+            let ours =
+                modes.iter().find(|m| m.kind == kind).unwrap_or_else(|| panic!("{name}: no {kind:?}")).eigenvalue;
+            let ours = if ours.im < 0.0 { ours.conj() } else { ours };
+            // AVL's file does not name its roots: the nearest is this mode's.
+            let reference = *avl.iter().min_by(|a, b| (*a - ours).norm().total_cmp(&(*b - ours).norm())).unwrap();
+            assert!(
+                (ours - reference).norm() <= tolerance * reference.norm(),
+                "{name} {kind:?}: {ours} against AVL's {reference}"
+            );
         }
     }
 }

@@ -7,8 +7,8 @@ use crate::linearize::{Scheme, StateSpace};
 use crate::modes::{modes_by_states, Mode};
 use crate::six_dof::{linearize_six_dof, Positions};
 use crate::trim::{trim, trim_steady, Manoeuvre, SteadyTarget, Trim, TrimBounds, TrimTarget};
-use morph_dynamics_core::aero::AeroModel;
-use morph_dynamics_core::aircraft::Aircraft;
+use morph_dynamics_core::aero::{AeroModel, Controls};
+use morph_dynamics_core::aircraft::{Aircraft, State};
 use morph_dynamics_core::DynamicsError;
 use nalgebra::{DMatrix, Matrix3, Matrix6};
 
@@ -37,17 +37,31 @@ pub fn level_flight<A: AeroModel>(
     added_mass: Option<&Matrix6<f64>>,
 ) -> Result<LevelFlight> {
     let trim = balanced(aircraft, target, bounds)?;
-    let full =
-        linearize_six_dof(aircraft, &trim.state, &trim.controls, target.time, Positions::Dropped, Scheme::Central)?;
+    let (state_space, modes) = modes_about(aircraft, &trim.state, &trim.controls, target.time, added_mass)?;
+    Ok(LevelFlight { trim, state_space, modes })
+}
+
+/// The linear model on [`STATES`] (input the elevator) and every mode, named, about any state and
+/// controls, trimmed or not: AVL's `MODE` linearises about a run case as it stands (its lift need
+/// not carry the weight, its pitch angle is the case's elevation), and this reproduces it.
+/// `added_mass` as in [`level_flight`].
+pub fn modes_about<A: AeroModel>(
+    aircraft: &Aircraft<A>,
+    state: &State,
+    controls: &Controls,
+    time: f64,
+    added_mass: Option<&Matrix6<f64>>,
+) -> Result<(StateSpace, Vec<Mode>)> {
+    let full = linearize_six_dof(aircraft, state, controls, time, Positions::Dropped, Scheme::Central)?;
     let mut state_space = full.select(&STATES, &["elevator"])?;
     if let Some(added) = added_mass {
-        let m = aircraft.body.mass_state(target.time);
+        let m = aircraft.body.mass_state(time);
         let cg = m.cg();
         let inertia = m.inertia - m.mass * (Matrix3::identity() * cg.norm_squared() - cg * cg.transpose());
         add_mass(&mut state_space, m.mass, &inertia, added)?;
     }
     let modes = modes_by_states(&state_space.a, &STATES)?;
-    Ok(LevelFlight { trim, state_space, modes })
+    Ok((state_space, modes))
 }
 
 /// The level trim; for an aircraft whose shape is not symmetric (one tip extended, one half

@@ -39,7 +39,7 @@ pub struct AvlMass {
 }
 
 /// The SI factor of a unit name on a `Lunit`, `Munit` or `Tunit` line.
-fn si_factor(name: &str) -> Option<f64> {
+pub(crate) fn si_factor(name: &str) -> Option<f64> {
     Some(match name.trim().to_ascii_lowercase().as_str() {
         "m" | "meter" | "meters" | "metre" | "metres" => 1.0,
         "cm" => 0.01,
@@ -183,6 +183,41 @@ impl AvlMass {
     /// The centre of gravity in the file's length unit (the geometry file's).
     pub fn cg_in_file_units(&self) -> Vector3<f64> {
         self.cg / self.length_unit
+    }
+
+    /// These mass properties as an AVL run case states them, AVL's `MODE` flying the case's
+    /// (a run file keeps its own, which may differ from the mass file's): its `mass`, `X_cg`
+    /// `Y_cg` `Z_cg` (in the geometry's lengths, whatever unit name the file prints beside them),
+    /// `Ixx` … `Izx` (products positive as AVL writes them), `grav.acc.` and `density`, each in
+    /// SI from its unit; what the case leaves out stays.
+    pub fn as_in_run_case(&self, case: &crate::avl_run::RunCase) -> Self {
+        let mut m = self.clone();
+        let si = |name: &str| case.parameter_si(name);
+        if let Some(v) = si("mass") {
+            m.mass = v;
+        }
+        for (k, name) in ["X_cg", "Y_cg", "Z_cg"].iter().enumerate() {
+            if let Some(v) = case.parameter(name) {
+                m.cg[k] = v * self.length_unit;
+            }
+        }
+        for (k, name) in ["Ixx", "Iyy", "Izz"].iter().enumerate() {
+            if let Some(v) = si(name) {
+                m.inertia[(k, k)] = v;
+            }
+        }
+        for (i, j, name) in [(0, 1, "Ixy"), (1, 2, "Iyz"), (2, 0, "Izx")] {
+            if let Some(v) = si(name) {
+                (m.inertia[(i, j)], m.inertia[(j, i)]) = (-v, -v);
+            }
+        }
+        if let Some(v) = si("grav.acc.") {
+            m.gravity = v;
+        }
+        if let Some(v) = si("density") {
+            m.density = v;
+        }
+        m
     }
 }
 

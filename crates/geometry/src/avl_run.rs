@@ -57,6 +57,36 @@ impl RunCase {
     pub fn parameter(&self, name: &str) -> Option<f64> {
         self.parameters.get(name).map(|p| p.0)
     }
+
+    /// A parameter in SI units, from the unit written after it (`m/s`, `ft/s`, `kg/m^3`,
+    /// `slug/ft^3`, `m/s^2`, `kg-m^2`, …: lengths, masses and times as a mass file names them).
+    /// `None` if the case lacks it or its unit is not one of those.
+    pub fn parameter_si(&self, name: &str) -> Option<f64> {
+        let (value, unit) = self.parameters.get(name)?;
+        Some(value * unit_factor(unit)?)
+    }
+}
+
+/// The SI factor of a compound unit such as `kg/m^3` or `kg-m^2`: factors joined by `-` or `*`
+/// multiply, those after a `/` divide, and `^n` raises one to a power. A blank unit is 1.
+fn unit_factor(unit: &str) -> Option<f64> {
+    let unit = unit.trim();
+    if unit.is_empty() {
+        return Some(1.0);
+    }
+    let mut parts = unit.split('/');
+    let term = |text: &str| -> Option<f64> {
+        text.split(['-', '*']).filter(|t| !t.is_empty()).try_fold(1.0, |acc, t| {
+            let (base, power) = t.split_once('^').map_or((t, 1), |(b, p)| (b, p.parse::<i32>().unwrap_or(0)));
+            (power != 0).then_some(())?;
+            Some(acc * crate::avl_mass::si_factor(base)?.powi(power))
+        })
+    };
+    let mut factor = term(parts.next()?)?;
+    for p in parts {
+        factor /= term(p)?;
+    }
+    Some(factor)
 }
 
 /// Reads the cases of a run file.
@@ -143,6 +173,11 @@ mod tests {
         assert!((c.constraints[6].2 - 5f64.to_radians()).abs() < 1e-15);
         assert!((c.parameter("velocity").unwrap() - 5.64806).abs() < 1e-12);
         assert_eq!(c.parameters["velocity"].1, "m/s");
+        assert!((c.parameter_si("velocity").unwrap() - 5.64806).abs() < 1e-12);
+        assert!((unit_factor("ft/s").unwrap() - 0.3048).abs() < 1e-15);
+        assert!((unit_factor("slug/ft^3").unwrap() - 14.593_902_9 / 0.3048f64.powi(3)).abs() < 1e-9);
+        assert!((unit_factor("kg-m^2").unwrap() - 1.0).abs() < 1e-15);
+        assert!(unit_factor("furlong/fortnight").is_none());
         assert!((cases[1].constraints[0].2 - 3f64.to_radians()).abs() < 1e-15);
         assert!(parse_run_cases("nothing here").is_err());
         assert!(parse_run_cases(" Run case  1: x\n alpha -> CL = junk\n").is_err());

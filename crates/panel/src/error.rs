@@ -91,6 +91,14 @@ pub enum PanelError {
         /// The steps taken.
         steps: usize,
     },
+    /// An AVL run case that cannot be taken as asked.
+    #[error("run case {case}: {reason}")]
+    RunCase {
+        /// The case's number.
+        case: usize,
+        /// Why.
+        reason: String,
+    },
     /// A model's cache was left poisoned by a panic in another thread.
     #[error("{0} was poisoned by a panic in another thread")]
     Poisoned(&'static str),

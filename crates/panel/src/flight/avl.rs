@@ -28,15 +28,16 @@
 //! within 0.02 % without apparent mass and within 0.33 % with AVL's (`tests/avl_flight.rs`).
 
 use super::adapter;
+use crate::avl_run::solve_avl_run_case;
 use crate::error::{PanelError, Result};
 use crate::flow::FlowCondition;
 use crate::vortex_lattice::VortexLattice;
-use morph_dynamics_core::aero::{AeroInput, AeroLoads, AeroModel};
+use morph_dynamics_core::aero::{AeroInput, AeroLoads, AeroModel, Controls};
 use morph_dynamics_core::aircraft::{Aircraft, InertiaModel, Propulsion};
 use morph_dynamics_core::body::{Body, Motion, Part};
 use morph_dynamics_core::morph::Morphing;
 use morph_geometry::axes::{flip, flip_tensor};
-use morph_geometry::{AvlGeometry, AvlMass, Reference};
+use morph_geometry::{AvlGeometry, AvlMass, Reference, RunCase};
 use nalgebra::{Matrix6, Vector3};
 use std::ops::AddAssign;
 
@@ -141,6 +142,38 @@ pub fn avl_aircraft(geometry: &AvlGeometry, mass: &AvlMass, elevator: Option<&st
         gravity: mass.gravity,
         inertia_model: InertiaModel::Plain,
     })
+}
+
+/// The state and controls of an AVL run case, as AVL's `MODE` linearises about it: the case
+/// solved on the lattice (its α, β and elevator, [`solve_avl_run_case`]), flown at the case's
+/// velocity (in SI from its unit), banked by its `bank` and pitched by its `elevation` (AVL's
+/// θ), untrimmed — AVL does not require its lift to carry the weight. Only a straight case (no
+/// rates, no control but the aircraft's elevator deflected) is taken: `morph_control::level::modes_about`
+/// then gives AVL's modes.
+pub fn run_case_state(
+    geometry: &AvlGeometry,
+    aircraft: &Aircraft<LatticeAero>,
+    case: &RunCase,
+) -> Result<(morph_dynamics_core::aircraft::State, Controls)> {
+    let r = solve_avl_run_case(geometry, case)?;
+    let refuse = |why: &str| PanelError::RunCase { case: case.number, reason: why.to_string() };
+    if r.rates.iter().any(|w| w.abs() > 1e-9) {
+        return Err(refuse("it has rates (a turn or a roll), not a straight flight to linearise about"));
+    }
+    let elevator = aircraft.aero.elevator();
+    if r.flow.controls.iter().any(|(name, d)| name != elevator && d.abs() > 1e-6) {
+        return Err(refuse("it deflects a control other than the elevator, which this flight model does not fly"));
+    }
+    let velocity = case.parameter_si("velocity").ok_or_else(|| refuse("no velocity in units it names"))?;
+    let angle =
+        |name: &str| case.parameters.get(name).map_or(0.0, |(v, unit)| if unit == "deg" { v.to_radians() } else { *v });
+    let (alpha, beta) = (r.flow.alpha, r.flow.beta);
+    let mut x = morph_dynamics_core::aircraft::State::zeros();
+    (x[0], x[1], x[2]) =
+        (velocity * alpha.cos() * beta.cos(), velocity * beta.sin(), velocity * alpha.sin() * beta.cos());
+    (x[6], x[7]) = (angle("bank"), angle("elevation"));
+    let controls = Controls { elevator: r.flow.controls.get(elevator).copied().unwrap_or(0.0), ..Controls::default() };
+    Ok((x, controls))
 }
 
 /// Which apparent mass of the lifting surfaces [`apparent_mass`] gives.
