@@ -164,10 +164,12 @@ impl AvlMass {
             rows.push(row);
         }
         let (total, cg, inertia) = totals(&rows, &mut warnings)?;
-        // A unit line without a name names itself: its SI factor is its value.
-        let si = |[value, name]: [f64; 2]| if name.is_nan() { value } else { name };
-        let (l_si, m_si, t_si) = (si(unit_l), si(unit_m), si(unit_t));
-        let [l, m] = [unit_l[0], unit_m[0]];
+        // `Lunit = 0.0254 m`: a file unit is 0.0254 of the named unit, and g and ρ are in the named
+        // units. A unit line without a name names itself: its SI factor is its value.
+        let named = |[value, name]: [f64; 2]| if name.is_nan() { value } else { name };
+        let per_file_unit = |[value, name]: [f64; 2]| if name.is_nan() { value } else { value * name };
+        let (l_si, m_si, t_si) = (named(unit_l), named(unit_m), named(unit_t));
+        let [l, m] = [per_file_unit(unit_l), per_file_unit(unit_m)];
         Ok(Self {
             mass: total * m,
             cg: cg * l,
@@ -321,13 +323,20 @@ bad words here
         assert_eq!(m.ignored_lines, vec![3, 14]);
     }
 
-    /// Units named in inches and feet put g and ρ in them; a line without a name names itself.
+    /// Units named in inches and feet put g and ρ in them, and scale the file's masses, lengths
+    /// and inertias into SI; a line without a name names itself.
     #[test]
     fn g_and_rho_are_in_the_named_units() {
         let m = AvlMass::parse("Lunit = 1 in\nMunit = 1 lb\nTunit = 1 s\ng = 386.09\nrho = 4.43e-5\n1 0 0 0").unwrap();
         assert_relative_eq!(m.gravity, 386.09 * 0.0254, max_relative = 1e-12);
         assert_relative_eq!(m.density, 4.43e-5 * 0.453_592_37 / 0.0254f64.powi(3), max_relative = 1e-12);
-        assert_relative_eq!(m.mass, 1.0, max_relative = 1e-12);
+        // The file's own units: one pound of mass is 0.4536 kg, a length of one is an inch.
+        assert_relative_eq!(m.mass, 0.453_592_37, max_relative = 1e-12);
+        assert_relative_eq!(m.length_unit, 0.0254, max_relative = 1e-12);
+        let feet = AvlMass::parse("Lunit = 1.0 ft\nMunit = 1.0 slug\n0.1773 1 0 0 1.35 0.75 2.1").unwrap();
+        assert_relative_eq!(feet.mass, 0.1773 * 14.593_902_9, max_relative = 1e-9);
+        assert_relative_eq!(feet.cg.x, 0.3048, max_relative = 1e-12);
+        assert_relative_eq!(feet.inertia[(0, 0)], 1.35 * 14.593_902_9 * 0.3048 * 0.3048, max_relative = 1e-9);
         let bare = AvlMass::parse("Lunit = 0.3048\ng = 32.2\n1 0 0 0").unwrap();
         assert_relative_eq!(bare.gravity, 32.2 * 0.3048, max_relative = 1e-12);
         assert!(matches!(AvlMass::parse("Lunit = 1 furlong\n1 0 0 0"), Err(GeometryError::AvlMass { line: 1, .. })));

@@ -80,3 +80,12 @@ for run in *.run; do
   for i in $(seq 1 "$n"); do cmds="$cmds$i\nX\n"; done
   printf "${cmds}\nQUIT\n" | timeout 60 "$AVL" 2>/dev/null | sed -n "/Vortex Lattice Output -- Total Forces/,/^ ------/p" > "${name}_run.txt" || true
 done
+# AVL's MODE about run case 1 (and the rest) of every sample with a mass and a run file, graphics
+# off (PLOP G), the run file's own mass properties (CASE after MSET, as AVL applies them).
+for run in *.run; do
+  name=${run%.run}
+  [ -f "$name.mass" ] || continue
+  rm -f /tmp/avl_mode.eig
+  printf "PLOP\nG\n\nLOAD $name.avl\nMASS $name.mass\nMSET\n0\nCASE $run\nOPER\nX\n\nMODE\nN\nW\n/tmp/avl_mode.eig\n\n\nQUIT\n" | timeout 60 "$AVL" > /dev/null 2>&1 || true
+  cp /tmp/avl_mode.eig "${name}_mode.eig"
+done
