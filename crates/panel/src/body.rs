@@ -41,12 +41,16 @@ struct Segment {
     b: Vector3<f64>,
     /// Its middle in the geometry's own space, relative to the moment reference point.
     arm: Vector3<f64>,
-    /// $\Delta A$ and $2\bar A L$.
+    /// $\Delta A$.
     area_change: f64,
-    doublet_scale: f64,
     /// Unit axis.
     axis: Vector3<f64>,
     core2: f64,
+    /// The stretched onset at the segment per unit freestream and rotation.
+    onset: Influence,
+    /// The source strength Q and the doublet moment μ per unit freestream and rotation.
+    source_per_onset: SMatrix<f64, 1, 6>,
+    doublet_per_onset: Influence,
 }
 
 /// The bodies of a model: their segments, and which segments make each body.
@@ -70,14 +74,20 @@ impl Bodies {
                 let (a, b) = (stretch.apply(&p[0]), stretch.apply(&p[1]));
                 let length = (b - a).norm();
                 let (r1, r2) = (r[0] * r[0], r[1] * r[1]);
+                let axis = if length > 0.0 { (b - a) / length } else { Vector3::zeros() };
+                let onset = onset_map(0.5 * (p[0] + p[1]) - reference, stretch);
+                let (area_change, doublet_scale) = (PI * (r2 - r1), 2.0 * 0.5 * PI * (r1 + r2) * length);
+                let normal = Matrix3::identity() - axis * axis.transpose();
                 segments.push(Segment {
                     a,
                     b,
+                    source_per_onset: area_change * axis.transpose() * onset,
+                    doublet_per_onset: -doublet_scale * normal * onset,
                     arm: 0.5 * (p[0] + p[1]) - reference,
-                    area_change: PI * (r2 - r1),
-                    doublet_scale: 2.0 * 0.5 * PI * (r1 + r2) * length,
-                    axis: if length > 0.0 { (b - a) / length } else { Vector3::zeros() },
+                    area_change,
+                    axis,
                     core2: CORE_OVER_RADIUS.powi(2) * 0.5 * (r1 + r2),
+                    onset,
                 });
             }
             ranges.push(start..segments.len());
@@ -85,19 +95,25 @@ impl Bodies {
         Self { segments, ranges, names: bodies.iter().map(|b| b.name.clone()).collect(), stretch }
     }
 
+    /// Whether the bodies are symmetric about y = 0: each one on the plane, or with its image
+    /// among them.
+    pub(crate) fn is_symmetric(&self) -> bool {
+        let close = |a: &Segment, b: &Segment| {
+            let r = |v: Vector3<f64>| Vector3::new(v.x, -v.y, v.z);
+            let tol = 1e-9 * (1.0 + a.a.norm() + a.b.norm());
+            (r(a.a) - b.a).norm() < tol && (r(a.b) - b.b).norm() < tol && (a.area_change - b.area_change).abs() < tol
+        };
+        self.ranges.iter().all(|ra| {
+            self.ranges.iter().any(|rb| {
+                ra.len() == rb.len()
+                    && self.segments[ra.clone()].iter().zip(&self.segments[rb.clone()]).all(|(a, b)| close(a, b))
+            })
+        })
+    }
+
     /// Whether there is any segment.
     pub(crate) fn is_empty(&self) -> bool {
         self.segments.is_empty()
-    }
-
-    /// The onset at a segment per unit freestream and rotation, in the stretched space:
-    /// $S[\\,I \mid [\mathbf r]_\times]$ with $\mathbf u = \mathbf V + \mathbf r\times\boldsymbol\omega$.
-    fn onset_map(&self, s: &Segment) -> Influence {
-        let mut m = Influence::zeros();
-        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&Matrix3::identity());
-        m.fixed_view_mut::<3, 3>(0, 3).copy_from(&s.arm.cross_matrix());
-        m.row_mut(0).scale_mut(self.stretch.0);
-        m
     }
 
     /// The velocity of every body at `point` per unit freestream and rotation.
@@ -106,10 +122,8 @@ impl Bodies {
         let mut total = Influence::zeros();
         for s in &self.segments {
             let (source, doublet) = line_source_and_doublet(&x, &s.a, &s.b, s.core2);
-            let normal = Matrix3::identity() - s.axis * s.axis.transpose();
-            // Velocity per unit stretched onset: the source's Q and the doublet's μ are linear in it.
-            let per_onset = source * (s.area_change * s.axis.transpose()) - doublet * normal * s.doublet_scale;
-            total += per_onset * self.onset_map(s);
+            // The source's Q and the doublet's μ per unit freestream and rotation.
+            total += source * s.source_per_onset + doublet * s.doublet_per_onset;
         }
         total.row_mut(0).scale_mut(self.stretch.0);
         total
@@ -123,7 +137,7 @@ impl Bodies {
             .map(|range| {
                 let mut out = vec![(Vector3::zeros(), Vector3::zeros()); 1 + rates.len()];
                 for s in &self.segments[range.clone()] {
-                    let map = self.onset_map(s);
+                    let map = s.onset;
                     let u = map * motion;
                     let (q, un) = (s.area_change * u.dot(&s.axis), u - s.axis * u.dot(&s.axis));
                     let mut add = |c: usize, f: Vector3<f64>| {
@@ -141,6 +155,16 @@ impl Bodies {
             })
             .collect()
     }
+}
+
+/// The onset at a point `arm` from the reference point per unit freestream and rotation, in the
+/// stretched space: $S[\\,I \mid [\mathbf r]_\times]$ with $\mathbf u = \mathbf V + \mathbf r\times\boldsymbol\omega$.
+fn onset_map(arm: Vector3<f64>, stretch: Stretch) -> Influence {
+    let mut m = Influence::zeros();
+    m.fixed_view_mut::<3, 3>(0, 0).copy_from(&Matrix3::identity());
+    m.fixed_view_mut::<3, 3>(0, 3).copy_from(&arm.cross_matrix());
+    m.row_mut(0).scale_mut(stretch.0);
+    m
 }
 
 /// The velocity at `x` of a uniform source line from `a` to `b` of unit total strength (outflow
@@ -161,25 +185,24 @@ pub(crate) fn line_source_and_doublet(
     if !(det > 1e-300 * (1.0 + aa * cc)) {
         return (Vector3::zeros(), Matrix3::zeros());
     }
-    // f(t) = |r1 + t d|² + rc²; G, H are the antiderivatives of f^(-3/2) and t f^(-3/2).
-    let f = |t: f64| aa * t * t + 2.0 * bb * t + cc;
-    let g = |t: f64| (aa * t + bb) / (det * f(t).sqrt());
-    let h = |t: f64| -(bb * t + cc) / (det * f(t).sqrt());
-    let (j0, j1) = (g(1.0) - g(0.0), h(1.0) - h(0.0));
+    // f(t) = |r1 + t d|² + rc²; G, H are the antiderivatives of f^(-3/2) and t f^(-3/2), and
+    // their gradients with respect to r1 (a shift of the line) follow from ∂det = 2 aa r1 − 2 bb d
+    // and ∂f(t) = 2 R(t), R(t) = r1 + t d. Each end once.
+    let d_det = (2.0 * aa * r1 - 2.0 * bb * d) / det;
+    let end = |t: f64| {
+        let f = aa * t * t + 2.0 * bb * t + cc;
+        let inv = 1.0 / (det * f.sqrt());
+        let (g, h) = ((aa * t + bb) * inv, -(bb * t + cc) * inv);
+        let spread = d_det + (r1 + t * d) / f;
+        let d_g = d * inv - g * spread;
+        let d_h = -(t * d + 2.0 * r1) * inv - h * spread;
+        (g, h, d_g, d_h)
+    };
+    let ((g0, h0, dg0, dh0), (g1, h1, dg1, dh1)) = (end(0.0), end(1.0));
+    let (j0, j1) = (g1 - g0, h1 - h0);
     let factor = -1.0 / (4.0 * PI);
     let source = factor * (r1 * j0 + d * j1);
-    // Their gradients with respect to r1 (a shift of the line): ∂det = 2 aa r1 − 2 bb d,
-    // ∂f(t) = 2 R(t) with R(t) = r1 + t d.
-    let d_det = 2.0 * aa * r1 - 2.0 * bb * d;
-    let d_g = |t: f64| {
-        let (ft, rt) = (f(t), r1 + t * d);
-        d / (det * ft.sqrt()) - g(t) * (d_det / det + rt / ft)
-    };
-    let d_h = |t: f64| {
-        let (ft, rt) = (f(t), r1 + t * d);
-        -(t * d + 2.0 * r1) / (det * ft.sqrt()) - h(t) * (d_det / det + rt / ft)
-    };
-    let (d_j0, d_j1) = (d_g(1.0) - d_g(0.0), d_h(1.0) - d_h(0.0));
+    let (d_j0, d_j1) = (dg1 - dg0, dh1 - dh0);
     let doublet = factor * (Matrix3::identity() * j0 + r1 * d_j0.transpose() + d * d_j1.transpose());
     (source, doublet)
 }

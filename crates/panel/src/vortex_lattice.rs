@@ -379,6 +379,17 @@ pub struct VortexLattice {
     bodies: Option<BodyInfluence>,
 }
 
+/// The body influence at the mirror image of a point: $R\,W\,\mathrm{diag}(R, -R)$ with $R$ the
+/// reflection across y = 0.
+fn reflect_influence(w: &Influence) -> Influence {
+    let mut out = *w;
+    out.row_mut(1).neg_mut();
+    for (c, sign) in [(1, -1.0), (3, -1.0), (5, -1.0)] {
+        out.column_mut(c).scale_mut(sign);
+    }
+    out
+}
+
 /// The bodies and their velocity per unit onset at every control point and force point.
 #[derive(Debug)]
 struct BodyInfluence {
@@ -547,8 +558,25 @@ impl VortexLattice {
             return Ok(self);
         }
         let panels = &self.lattice.panels;
-        let control = panels.par_iter().map(|p| bodies.influence(&p.control_point)).collect();
-        let force = panels.par_iter().map(|p| bodies.influence(&p.force_point)).collect();
+        // With the bodies and the lattice both symmetric about y = 0, a panel's image sees the
+        // reflected field: W(Rx) = R W(x) diag(R, −R) (the rotation is an axial vector).
+        let mirrored = bodies.is_symmetric() && self.lattice.is_symmetric();
+        let evaluate = |point: &(dyn Fn(usize) -> Vector3<f64> + Sync)| -> Vec<Influence> {
+            let own: Vec<Option<Influence>> = (0..panels.len())
+                .into_par_iter()
+                .map(|j| {
+                    let image = panels[j].mirror.unwrap_or(j);
+                    (!mirrored || image == j || point(j).y > 0.0).then(|| bodies.influence(&point(j)))
+                })
+                .collect();
+            (0..panels.len())
+                .map(|j| {
+                    own[j].unwrap_or_else(|| reflect_influence(&own[panels[j].mirror.unwrap_or(j)].unwrap_or_default()))
+                })
+                .collect()
+        };
+        let control = evaluate(&|j| panels[j].control_point);
+        let force = evaluate(&|j| panels[j].force_point);
         self.bodies = Some(BodyInfluence { bodies, control, force });
         Ok(self)
     }
