@@ -245,6 +245,7 @@ impl Parser<'_> {
         }
         let reference = Reference { area: r[0], chord: r[1], span: r[2], point: Vector3::new(p[0], p[1], p[2]) };
         let (mut surfaces, mut surface_options, mut bodies) = (Vec::new(), Vec::new(), Vec::new());
+        let mut body_lines = Vec::new();
         while self.at < self.lines.len() {
             let (line, text) = self.next_line("a keyword")?;
             match keyword(&text).as_deref() {
@@ -253,13 +254,35 @@ impl Parser<'_> {
                     surfaces.push(surface);
                     surface_options.push(options);
                 }
-                Some("BODY") => bodies.extend(self.body(line, mirror_all)?),
+                Some("BODY") => {
+                    let new = self.body(line, mirror_all)?;
+                    body_lines.extend(std::iter::repeat_n(line, new.len()));
+                    bodies.extend(new);
+                }
                 Some("EOF") => break,
                 _ => self.warn(line, format!("ignored (no surface or body is open): {text:?}")),
             }
         }
         if surfaces.is_empty() && bodies.is_empty() {
             return Err(error(self.lines.last().map_or(1, |l| l.0), "no SURFACE or BODY in the file"));
+        }
+        // A body wholly inside a surface's planform (within its radius of the surface's plane)
+        // puts the surface's control points inside its source line's core.
+        for (body, line) in bodies.iter().zip(&body_lines) {
+            for surface in &surfaces {
+                let Ok(lattice) = Lattice::with_placement(std::slice::from_ref(surface), VortexPlacement::Avl) else {
+                    continue;
+                };
+                if body.lies_within(&lattice) {
+                    self.warn(
+                        *line,
+                        format!(
+                            "BODY {:?} lies inside surface {:?}: the surface's lattice passes through it, and its answers there are not a body's",
+                            body.name, surface.wing.name
+                        ),
+                    );
+                }
+            }
         }
         let warnings = self.warnings;
         Ok(AvlGeometry {
@@ -713,6 +736,43 @@ SURFACE\nFin\n4 1.0\nSECTION\n3 0 0 0.5 0 3 1.0\nSECTION\n3.2 0 0.8 0.4 0 \n";
             Err(GeometryError::Avl { line: 11, message }) => assert!(message.contains("\"Wing\""), "{message}"),
             other => panic!("{other:?}"),
         }
+    }
+
+    /// A body wholly inside a wing's planform is read with a warning naming its line; a body the
+    /// wing only meets (the test plane's pod, longer than the chord) is not.
+    #[test]
+    fn a_body_inside_a_wing_is_named() {
+        let plain = AvlGeometry::parse(PLANE, Some(pod_folder())).unwrap();
+        assert!(plain.warnings.iter().all(|w| !w.message.contains("lies inside")), "{:?}", plain.warnings);
+        let big = PLANE
+            .replace("SECTION\n0 0 0 1 0", "SECTION\n-1 0 0 4 0")
+            .replace("SECTION\n0 2 0 1 0", "SECTION\n-1 2 0 4 0");
+        let g = AvlGeometry::parse(&big, Some(pod_folder())).unwrap();
+        let w = g.warnings.iter().find(|w| w.message.contains("lies inside")).expect("a warning");
+        assert_eq!(w.line, 27, "{w}");
+        assert!(w.message.contains("\"Fuse\"") && w.message.contains("\"Wing\""), "{w}");
+    }
+
+    /// A missing body shape file, a body without one, a shape whose outlines cross, and too few
+    /// nodes are refused on their lines.
+    #[test]
+    fn bad_bodies_name_the_line() {
+        let missing = PLANE.replace("BFIL\nfuse.dat", "BFIL\nnowhere.dat");
+        assert!(matches!(AvlGeometry::parse(&missing, Some(pod_folder())), Err(GeometryError::Avl { line: 31, .. })));
+        let without = PLANE.replace("BFIL\nfuse.dat\n", "");
+        match AvlGeometry::parse(&without, Some(pod_folder())) {
+            Err(GeometryError::Avl { line: 27, message }) => assert!(message.contains("BFILE"), "{message}"),
+            other => panic!("{other:?}"),
+        }
+        let folder = pod_folder().join("crossing");
+        std::fs::create_dir_all(&folder).unwrap();
+        std::fs::write(folder.join("fuse.dat"), "x\n1 -0.1\n0.5 -0.2\n0 0\n0.5 0.2\n1 0.1\n").unwrap();
+        match AvlGeometry::parse(PLANE, Some(&folder)) {
+            Err(GeometryError::Avl { line: 31, message }) => assert!(message.contains("cross"), "{message}"),
+            other => panic!("{other:?}"),
+        }
+        let one = PLANE.replace("Fuse\n12 1.0", "Fuse\n1 1.0");
+        assert!(matches!(AvlGeometry::parse(&one, Some(pod_folder())), Err(GeometryError::Avl { line: 29, .. })));
     }
 
     /// Sections out of spanwise order (a third section back between the first two) are refused on

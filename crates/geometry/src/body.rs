@@ -166,6 +166,25 @@ impl SlenderBody {
         }
     }
 
+    /// Whether every node lies inside the planform of `lattice`'s panels, within the body's
+    /// largest radius of a panel's plane: a body inside a wing rather than one the wing meets.
+    pub fn lies_within(&self, lattice: &crate::lattice::Lattice) -> bool {
+        let reach = self.radii.iter().fold(0.0f64, |m, r| m.max(*r));
+        let inside = |p: &Vector3<f64>| {
+            lattice.panels.iter().any(|panel| {
+                let c = &panel.corners;
+                let n = panel.normal;
+                if (p - c[0]).dot(&n).abs() > reach.max(1e-9 * (1.0 + p.norm())) {
+                    return false;
+                }
+                // Inside the quadrilateral seen along its normal: the same side of every edge.
+                let sides: Vec<f64> = (0..4).map(|k| (c[(k + 1) % 4] - c[k]).cross(&(p - c[k])).dot(&n)).collect();
+                sides.iter().all(|s| *s >= 0.0) || sides.iter().all(|s| *s <= 0.0)
+            })
+        };
+        !self.nodes.is_empty() && self.nodes.iter().all(inside)
+    }
+
     /// The source line's length along its nodes.
     pub fn length(&self) -> f64 {
         self.nodes.windows(2).map(|w| (w[1] - w[0]).norm()).sum()
