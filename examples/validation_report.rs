@@ -279,6 +279,8 @@ fn main() -> Result<()> {
 /// `crates/panel/tests/data/avl` (every quantity of each print), as further Markdown tables.
 fn avl_tables() -> Result<()> {
     let folder = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("crates/panel/tests/data/avl");
+    // Compared, within 0.5 %, within 1 %, and the rest below 10⁻³ within 5·10⁻⁵.
+    let mut counts = [0usize; 4];
     for (file, alpha) in
         [("dihedral_4412", 0.0), ("dihedral_4412", 4.0), ("wing_tail_elevator", 0.0), ("wing_tail_elevator", 4.0)]
     {
@@ -293,8 +295,14 @@ fn avl_tables() -> Result<()> {
             model.len()
         );
         println!("| quantity | AVL | ours | difference |\n|---|---|---|---|");
-        for (name, value) in avl_quantities(&s, &d, flow.alpha) {
+        // These files have no polar: CDvis is zero in both and not listed.
+        for (name, value) in avl_quantities(&s, &d, flow.alpha).into_iter().filter(|(k, _)| k != "CDvis") {
             let Some(&(_, reference)) = avl.iter().find(|(k, _)| *k == name) else { continue };
+            let error = (value - reference).abs();
+            counts[0] += 1;
+            counts[1] += usize::from(error <= 0.005 * reference.abs());
+            counts[2] += usize::from(error <= 0.01 * reference.abs());
+            counts[3] += usize::from(error > 0.01 * reference.abs() && reference.abs() < 1e-3 && error <= 5e-5);
             let difference = if reference.abs() < 0.4 {
                 format!("{:+.1e}", value - reference)
             } else {
@@ -303,6 +311,10 @@ fn avl_tables() -> Result<()> {
             println!("| {name} | {reference} | {value:.6} | {difference} |");
         }
     }
+    println!(
+        "\n| the four prints | compared | within 0.5 % | within 1 % | the rest below 10⁻³, within 5·10⁻⁵ |\n|---|---|---|---|---|\n| all | {} | {} | {} | {} |",
+        counts[0], counts[1], counts[2], counts[3]
+    );
     Ok(())
 }
 
@@ -338,8 +350,7 @@ fn avl_samples() -> Result<()> {
             uses.push("IYsym = 1 (longitudinal, β = 0)".into());
         }
         if geometry.surfaces.is_empty() {
-            println!("| {name} | — | — | a body alone |");
-            continue;
+            uses.push("a body alone".into());
         }
         let conditions: [(f64, f64); 2] =
             if geometry.y_symmetric { [(3.0, 0.0), (6.0, 0.0)] } else { [(3.0, 2.0), (6.0, -4.0)] };

@@ -247,7 +247,7 @@ fn avl_sample_sailplanes_trim_and_have_avls_modes() {
 /// `make_reference.sh`: run case 1 of each run file), beside the modes about the same run case (`run_case_state`: the case
 /// solved on the lattice and linearised as it stands, at its velocity and elevation, with AVL's
 /// apparent mass, the case's own mass and inertia as AVL's `MODE` takes them): short period, roll
-/// and dutch roll within 3 % (measured: 0.33 % at most), the phugoid and the spiral within 10 % or
+/// and dutch roll within 0.5 % (measured: 0.33 % at most), the phugoid and the spiral within 10 % or
 /// 5·10⁻⁴ /s (measured: 7.7 % and 0.0004 /s at most). (The body sailplanes bd, bd2
 /// and supra with their pods; supergee and supra0 without; plane in feet and slugs.)
 #[test]
@@ -273,9 +273,9 @@ fn avl_sample_modes_at_their_run_cases() {
             .collect();
         assert_eq!(avl.len(), 5, "{name}: {avl:?}");
         for (kind, tolerance) in [
-            (ModeKind::ShortPeriod, 0.03),
-            (ModeKind::Roll, 0.03),
-            (ModeKind::DutchRoll, 0.03),
+            (ModeKind::ShortPeriod, 0.005),
+            (ModeKind::Roll, 0.005),
+            (ModeKind::DutchRoll, 0.005),
             (ModeKind::Phugoid, 0.10),
             (ModeKind::Spiral, 0.10),
         ] {

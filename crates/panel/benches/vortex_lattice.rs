@@ -148,5 +148,45 @@ fn in_the_loop(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench, unsteady, in_the_loop);
+/// What a body costs: AVL's supra sample (604 vortices, a 27-segment pod), its lattice built and
+/// its derivatives solved without the pod (the reference) and with it, interleaved (the machine's
+/// drift between two separate benchmarks is larger than the body's share).
+fn body(c: &mut Criterion) {
+    let folder = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/avl_samples");
+    let geometry = morph_geometry::AvlGeometry::read(&folder.join("supra.avl")).expect("supra.avl");
+    let flow = FlowCondition { beta: 0.03, ..FlowCondition::new(1.0, 0.05) };
+    let alone = || {
+        let m = VortexLattice::new(geometry.lattice().unwrap(), geometry.reference, VlmOptions::avl()).unwrap();
+        black_box(m.derivatives(&flow).unwrap());
+    };
+    let with_body = || {
+        let m = VortexLattice::new(geometry.lattice().unwrap(), geometry.reference, VlmOptions::avl())
+            .unwrap()
+            .with_bodies(&geometry.bodies)
+            .unwrap();
+        black_box(m.derivatives(&flow).unwrap());
+    };
+    let mut group = c.benchmark_group("supra_sample_build_and_derivatives");
+    // Each pass times one of the two and runs the other untimed between, so that both see the
+    // same mix of work.
+    let interleaved = |time_body: bool| {
+        move |iterations: u64| {
+            let mut timed = std::time::Duration::ZERO;
+            for _ in 0..iterations {
+                let (first, second): (&dyn Fn(), &dyn Fn()) =
+                    if time_body { (&alone, &with_body) } else { (&with_body, &alone) };
+                first();
+                let t = std::time::Instant::now();
+                second();
+                timed += t.elapsed();
+            }
+            timed
+        }
+    };
+    group.bench_function("lattice_alone", |b| b.iter_custom(interleaved(false)));
+    group.bench_function("lattice_and_body", |b| b.iter_custom(interleaved(true)));
+    group.finish();
+}
+
+criterion_group!(benches, bench, unsteady, in_the_loop, body);
 criterion_main!(benches);

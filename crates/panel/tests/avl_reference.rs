@@ -6,8 +6,9 @@
 //! value or within 10⁻⁴ of it, and have its sign where |AVL| > 10⁻⁴. (AVL prints the totals to
 //! 10⁻⁵ and the derivatives to 10⁻⁶, but runs in single precision, and its camber slopes are Akima
 //! fits of the NACA mean line, which the closed form here differs from by up to 10⁻³ near the
-//! maximum camber.) Measured: all 160 quantities of the four cases pass; 138 are within 0.5 %,
-//! 141 within 1 %, and the other 19 are below 10⁻³ in size and within 5·10⁻⁵ of AVL's.
+//! maximum camber.) Measured: all 160 quantities of the four cases pass; 142 are within 0.5 %,
+//! 145 within 1 %, and the other 15 are below 10⁻³ in size and within 5·10⁻⁵ of AVL's
+//! (`validation_report` counts them).
 
 use morph_geometry::{read_avl_print, AvlGeometry};
 use morph_panel::{avl_quantities, FlowCondition, VlmOptions, VortexLattice};
