@@ -387,6 +387,9 @@ fn panel(geometry: &AvlGeometry, flow: &FlowCondition, start: Instant) -> Result
     if geometry.mach != 0.0 {
         eprintln!("avl_case: warning: the panel method is incompressible: Mach {} is not applied", geometry.mach);
     }
+    if !geometry.bodies.is_empty() || geometry.surface_options.iter().any(|o| o.cdcl.iter().any(Option::is_some)) {
+        eprintln!("avl_case: warning: the panel method models neither the file's bodies nor its CDCL polars");
+    }
     let mesh = SurfaceMesh::closed(&geometry.surfaces, 50.0 * geometry.reference.span)
         .map_err(|e| format!("panel method: {e}"))?;
     let model = PanelMethod::new(mesh, geometry.reference, PanelOptions::default()).map_err(|e| e.to_string())?;
@@ -443,25 +446,11 @@ fn derivative_fields(d: &StabilityDerivatives) -> Vec<(String, f64)> {
     fields
 }
 
-/// The reader's warnings on stderr, and what the file asks for that this solver does not model
-/// yet, so that its numbers differ from AVL's for that reason.
+/// The reader's warnings on stderr.
 fn warn_of_the_file(file: &std::path::Path, geometry: &AvlGeometry) {
     let name = file.display();
     for w in &geometry.warnings {
         eprintln!("avl_case: warning: {name}: {w}");
-    }
-    let mut left_out: Vec<String> = Vec::new();
-    for (surface, options) in geometry.surfaces.iter().zip(&geometry.surface_options) {
-        let s = &surface.wing.name;
-        if options.cdcl.iter().any(Option::is_some) {
-            left_out.push(format!("CDCL on {s:?}"));
-        }
-    }
-    if !left_out.is_empty() {
-        eprintln!(
-            "avl_case: warning: {name}: not modelled here, so these numbers differ from AVL's: {}",
-            left_out.join(", ")
-        );
     }
 }
 
