@@ -124,6 +124,33 @@ fn the_database_is_the_lattice_at_every_node() {
     }
 }
 
+/// A database at a Mach number is the Prandtl–Glauert lattice's at every node (its lift slope
+/// above the incompressible one and below 1/β times it), a surface polar's profile drag joins its
+/// drag, and the panel method refuses a Mach number.
+#[test]
+fn the_database_takes_mach_and_surface_polars() {
+    let mut def = glider();
+    let node = [1.0, 0.0, 0.1745];
+    let slope = |def: &AircraftDefinition, mach: f64| {
+        let options = DatabaseOptions::default().with_mach(mach);
+        let keys = database::keys(def);
+        let values = database::coefficients(def, &node, &options).unwrap();
+        let k = keys.iter().position(|k| *k == Coefficient::of(Load::Lift, Variable::Alpha)).unwrap();
+        let d = keys.iter().position(|k| *k == Coefficient::of(Load::Drag, Variable::Constant)).unwrap();
+        (values[k], values[d])
+    };
+    let (incompressible, drag) = slope(&def, 0.0);
+    let beta = (1.0f64 - 0.5 * 0.5).sqrt();
+    let (compressible, _) = slope(&def, 0.5);
+    assert!(compressible > incompressible && compressible < incompressible / beta, "{compressible} {incompressible}");
+    def.surfaces[0].polar = Some([-0.5, 0.02, 0.2, 0.01, 1.2, 0.03]);
+    let (_, with_polar) = slope(&def, 0.0);
+    // At zero lift the wing's strips sit near their polar's minimum drag, 0.01 on its area.
+    assert!(with_polar > drag + 0.005, "{with_polar} against {drag}");
+    let panel = DatabaseOptions::default().with_method(Method::Panel).with_mach(0.3);
+    assert!(database::coefficients(&def, &node, &panel).is_err());
+}
+
 #[test]
 fn shards_merge_into_the_whole_database() {
     let def = glider();

@@ -27,6 +27,7 @@
 use crate::airfoil::Airfoil;
 use crate::error::{GeometryError, Result};
 use crate::morph::MorphParameters;
+use crate::polar::Cdcl;
 use crate::spacing::Spacing;
 use crate::surface::{Aircraft, LiftingSurface, Reference};
 use crate::wing::{Layout, Section, SectionControl, Wing};
@@ -236,6 +237,12 @@ pub struct SurfaceDefinition {
     /// section), and the lattice, database and panel method see the asymmetric shape whole.
     #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
     pub left: Option<ShapeDefinition>,
+    /// A typed section polar for every section, as AVL's `CDCL` takes it: $c_l$ and $c_d$ at the
+    /// point before negative stall, at minimum drag and before positive stall ([`Cdcl`]). The
+    /// lattice then gives each strip its viscous drag at its own lift coefficient, in the loads and
+    /// the database; the flight model's `cd0` is added on top of it, so give one or the other.
+    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
+    pub polar: Option<[f64; 6]>,
 }
 
 /// The shape freedoms of a surface, each a [`Value`] (the fields of [`MorphParameters`]).
@@ -346,6 +353,7 @@ impl SurfaceDefinition {
             controls: Vec::new(),
             lattice: LatticeDensity::default(),
             left: None,
+            polar: None,
         }
     }
 
@@ -432,12 +440,18 @@ impl SurfaceDefinition {
         cuts.sort_by(f64::total_cmp);
         cuts.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
         let airfoil = Airfoil::Naca4(planform.section()?);
+        let polar = match self.polar {
+            None => None,
+            Some(points) => Some(Cdcl::from_points(points).ok_or_else(|| {
+                invalid(&format!("{}.polar", self.name), "three finite (cl, cd) points with distinct cl are needed")
+            })?),
+        };
         let mut sections = Vec::with_capacity(cuts.len());
         for &eta in &cuts {
             let le = root.leading_edge + (tip.leading_edge - root.leading_edge) * eta;
             let chord = root.chord + (tip.chord - root.chord) * eta;
             let twist = root.twist + (tip.twist - root.twist) * eta;
-            let mut section = Section::new(place(le), chord, twist, airfoil.clone())?;
+            let mut section = Section { polar, ..Section::new(place(le), chord, twist, airfoil.clone())? };
             for c in self.controls.iter().filter(|c| c.from - 1e-12 <= eta && eta <= c.to + 1e-12) {
                 section = section.with_control(SectionControl {
                     name: c.name.clone(),
@@ -1002,6 +1016,20 @@ mod tests {
         assert!((w.sections()[1].leading_edge.y - 0.6).abs() < 1e-12);
         assert_eq!(w.sections()[1].controls.len(), 1);
         assert!(w.sections()[0].controls.is_empty());
+    }
+
+    /// A surface's polar reaches every section, and so every strip of its lattice; a polar whose
+    /// lifts coincide is refused naming the surface.
+    #[test]
+    fn a_surface_polar_reaches_every_strip() {
+        let mut wing = SurfaceDefinition::wing("wing", MorphParameters::rectangular(2.0, 0.3, 0.12));
+        wing.polar = Some([-0.4, 0.02, 0.2, 0.01, 1.2, 0.03]);
+        let w = wing.build(&[], &[]).unwrap();
+        assert!(w.sections().iter().all(|s| s.polar.is_some_and(|p| (p.minimum[1] - 0.01).abs() < 1e-15)));
+        let lattice = crate::lattice::Lattice::new(&[LiftingSurface::new(w, 4, 6, Spacing::Cosine)]).unwrap();
+        assert!(lattice.strips.iter().all(|s| s.polar.is_some()));
+        wing.polar = Some([0.2, 0.02, 0.2, 0.01, 1.2, 0.03]);
+        assert!(matches!(wing.build(&[], &[]), Err(GeometryError::Definition { field, .. }) if field == "wing.polar"));
     }
 
     #[test]

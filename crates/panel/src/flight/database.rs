@@ -51,11 +51,20 @@ pub struct DatabaseOptions {
     /// side of the closed section) and spanwise strips are multiplied by these. A closed section
     /// needs several times the panels a camber line does to resolve its leading edge.
     pub panel_refinement: [usize; 2],
+    /// Mach number of the vortex lattice's Prandtl–Glauert correction ([`VlmOptions::mach`]); the
+    /// panel method is incompressible and refuses any other than 0.
+    pub mach: f64,
 }
 
 impl Default for DatabaseOptions {
     fn default() -> Self {
-        Self { method: Method::VortexLattice, alpha: 2f64.to_radians(), wake_spans: 20.0, panel_refinement: [3, 2] }
+        Self {
+            method: Method::VortexLattice,
+            alpha: 2f64.to_radians(),
+            wake_spans: 20.0,
+            panel_refinement: [3, 2],
+            mach: 0.0,
+        }
     }
 }
 
@@ -63,6 +72,11 @@ impl DatabaseOptions {
     /// These options with another solver.
     pub fn with_method(self, method: Method) -> Self {
         Self { method, ..self }
+    }
+
+    /// These options at a Mach number ([`DatabaseOptions::mach`]).
+    pub fn with_mach(self, mach: f64) -> Self {
+        Self { mach, ..self }
     }
 }
 
@@ -110,13 +124,20 @@ pub fn coefficients(definition: &AircraftDefinition, p: &[f64], options: &Databa
     let speed = definition.cruise.speed;
     let (zero, at, d) = match options.method {
         Method::VortexLattice => {
-            let lattice =
-                VortexLattice::new(Lattice::new(&geometry.surfaces)?, geometry.reference, VlmOptions::default())?;
+            let vlm = VlmOptions::default().with_mach(options.mach);
+            let lattice = VortexLattice::new(Lattice::new(&geometry.surfaces)?, geometry.reference, vlm)?;
             let zero = lattice.solve(&FlowCondition::new(speed, 0.0))?.total.coefficients;
             let (at, d) = lattice.derivatives(&FlowCondition::new(speed, options.alpha))?;
             (zero, at.total.coefficients, d)
         }
         Method::Panel => {
+            if options.mach != 0.0 {
+                return Err(PanelError::Flow {
+                    name: "Mach",
+                    value: options.mach,
+                    valid: "0: the panel method is incompressible",
+                });
+            }
             let [chordwise, spanwise] = options.panel_refinement.map(|k| k.max(1));
             let refined: Vec<_> = definition
                 .surfaces
