@@ -11,7 +11,12 @@
 //! - The flight path is level (γ = 0, θ = α). AVL's level-flight menu sets θ = 0 instead, so that
 //!   its baseline descends at γ = −α; the difference moves the phugoid and the spiral most.
 //! - Thrust along the body x axis balances the drag at the trim and does not change with speed;
-//!   AVL models no thrust and no profile drag in `MODE`.
+//!   AVL models no thrust in `MODE`.
+//! - AVL's `MODE` itself linearises about a run case as it stands: [`run_case_state`] gives that
+//!   state (the case solved on the lattice, at its velocity, elevation and bank, its own mass
+//!   properties through `AvlMass::as_in_run_case`), and `morph_control::level::modes_about` its
+//!   modes; on AVL's six samples with mass and run files they are AVL 3.32's within 0.5 % on the
+//!   short period, roll and dutch roll (`tests/avl_flight.rs`).
 //! - Air density and gravity are the mass file's, constant with altitude; the states are
 //!   $(u, v, w, p, q, r, \phi, \theta)$ in body axes, without heading and position (their roots
 //!   are zero).
