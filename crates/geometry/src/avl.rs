@@ -113,7 +113,8 @@ impl AvlGeometry {
 
     /// Parses the text of a file; `AFILE` paths are taken relative to `folder` when given.
     pub fn parse(text: &str, folder: Option<&Path>) -> Result<Self> {
-        Parser { lines: logical_lines(text), at: 0, folder, warnings: Vec::new() }.geometry()
+        Parser { lines: logical_lines(text), at: 0, folder, warnings: Vec::new(), airfoils: Default::default() }
+            .geometry()
     }
 }
 
@@ -168,6 +169,8 @@ struct Parser<'a> {
     lines: Vec<(usize, String)>,
     at: usize,
     folder: Option<&'a Path>,
+    /// The airfoil files read so far, by path and chord range (a file read once per parse).
+    airfoils: std::collections::HashMap<(std::path::PathBuf, String), CoordinateAirfoil>,
     warnings: Vec<AvlWarning>,
 }
 
@@ -466,13 +469,22 @@ impl Parser<'_> {
                 let (l, rest) = self.next_line("an airfoil file name")?;
                 let (file, range) = file_name(l, &rest)?;
                 let path = self.folder.map_or_else(|| Path::new(&file).to_path_buf(), |f| f.join(&file));
-                let text = std::fs::read_to_string(&path).map_err(|e| error(l, format!("{}: {e}", path.display())))?;
-                let mut airfoil = CoordinateAirfoil::parse_dat(&text).map_err(|e| error(l, e.to_string()))?;
-                // `X1 X2`: the camber of that chord range taken as the section's, as AVL takes it.
-                if !range.is_empty() {
-                    let x = list_numbers(l, &range, "X1 X2", 2)?;
-                    airfoil = airfoil.with_chord_range(x[0], x[1]).map_err(|e| error(l, e.to_string()))?;
-                }
+                let key = (path.clone(), range.clone());
+                let airfoil = match self.airfoils.get(&key) {
+                    Some(a) => a.clone(),
+                    None => {
+                        let text =
+                            std::fs::read_to_string(&path).map_err(|e| error(l, format!("{}: {e}", path.display())))?;
+                        let mut airfoil = CoordinateAirfoil::parse_dat(&text).map_err(|e| error(l, e.to_string()))?;
+                        // `X1 X2`: the camber of that chord range taken as the section's, as AVL takes it.
+                        if !range.is_empty() {
+                            let x = list_numbers(l, &range, "X1 X2", 2)?;
+                            airfoil = airfoil.with_chord_range(x[0], x[1]).map_err(|e| error(l, e.to_string()))?;
+                        }
+                        self.airfoils.insert(key, airfoil.clone());
+                        airfoil
+                    }
+                };
                 block.sections[k].0.airfoil = Airfoil::Coordinates(airfoil);
             }
             "AIRF" => {

@@ -161,7 +161,8 @@ impl ArcSpline {
             return if fa.abs() < fb.abs() { from } else { to };
         }
         let (mut a, mut b, mut fa) = (from, to, fa);
-        for _ in 0..100 {
+        // 64 halvings take the interval below a double's resolution.
+        for _ in 0..64 {
             let m = 0.5 * (a + b);
             let fm = f(m);
             if fa * fm <= 0.0 {
