@@ -710,6 +710,18 @@ impl AircraftDefinition {
                 if !c.gain.is_finite() || !c.duplicate_sign.is_finite() || c.name.is_empty() {
                     return Err(invalid(&f, "needs a name and finite gain and duplicate_sign"));
                 }
+                // The same control twice over one stretch of span: its deflections would add.
+                if let Some((j, d)) =
+                    s.controls[..k].iter().enumerate().find(|(_, d)| d.name == c.name && d.from < c.to && c.from < d.to)
+                {
+                    return Err(invalid(
+                        &f,
+                        &format!(
+                            "{:?} over {}–{} overlaps {field}.controls[{j}], the same control over {}–{}: their deflections would add (rename one, or let their spans meet)",
+                            c.name, c.from, c.to, d.from, d.to
+                        ),
+                    ));
+                }
             }
             if s.lattice.chordwise == 0 || s.lattice.spanwise == 0 || s.lattice.chordwise * s.lattice.spanwise > 100_000
             {
@@ -826,6 +838,23 @@ impl AircraftDefinition {
                     m.name,
                     length(d),
                     length(span)
+                ));
+            }
+        }
+        // One control name on several surfaces: one deflection drives them all (a split elevator
+        // on two tail halves is meant so; an aileron on the wing and the tail is a slip).
+        for control in self.controls() {
+            let on: Vec<String> = self
+                .surfaces
+                .iter()
+                .enumerate()
+                .filter(|(_, s)| s.controls.iter().any(|c| c.name == control))
+                .map(|(i, s)| format!("surfaces[{i}] ({:?})", s.name))
+                .collect();
+            if on.len() > 1 {
+                warnings.push(format!(
+                    "control {control:?} acts on {}: one deflection drives them all, their effects added",
+                    on.join(" and ")
                 ));
             }
         }
@@ -1016,6 +1045,32 @@ mod tests {
         assert!((w.sections()[1].leading_edge.y - 0.6).abs() < 1e-12);
         assert_eq!(w.sections()[1].controls.len(), 1);
         assert!(w.sections()[0].controls.is_empty());
+    }
+
+    /// The same control twice over one stretch of a surface is refused naming both; the same
+    /// control on two surfaces is warned of, naming both.
+    #[cfg(feature = "serde")]
+    #[test]
+    fn duplicate_controls_are_named() {
+        let mut def = AircraftDefinition::thesis_mav();
+        let elevator = def.surfaces.iter().position(|s| s.controls.iter().any(|c| c.name == "elevator")).unwrap();
+        let mut twice = def.clone();
+        let first = twice.surfaces[elevator].controls.iter().find(|c| c.name == "elevator").unwrap().clone();
+        twice.surfaces[elevator].controls.push(first);
+        match twice.validate() {
+            Err(GeometryError::Definition { field, reason }) => {
+                assert!(field.starts_with(&format!("surfaces[{elevator}].controls[")), "{field}");
+                assert!(reason.contains("overlaps") && reason.contains("elevator"), "{reason}");
+            }
+            other => panic!("{other:?}"),
+        }
+        let wing = (0..def.surfaces.len()).find(|&i| i != elevator).unwrap();
+        let mut copy = def.surfaces[elevator].controls.iter().find(|c| c.name == "elevator").unwrap().clone();
+        (copy.from, copy.to) = (0.0, 0.3);
+        def.surfaces[wing].controls.push(copy);
+        def.validate().unwrap();
+        let warnings = def.warnings().unwrap();
+        assert!(warnings.iter().any(|w| w.contains("\"elevator\" acts on") && w.contains(" and ")), "{warnings:?}");
     }
 
     /// A surface's polar reaches every section, and so every strip of its lattice; a polar whose
