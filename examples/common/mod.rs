@@ -112,8 +112,11 @@ fn register_font() {
     });
 }
 
-/// A line plot written as a PNG. Series with the same index modulo the palette share a colour;
-/// `pair_colours` gives series 2k and 2k+1 the same colour (ours solid beside a reference dashed).
+/// A line plot written as a PNG, each series in its own colour (beyond the palette, the second
+/// round dashed); `pair_colours` gives series 2k and 2k+1 one colour where one of the two is
+/// dashed (ours solid beside a reference dashed), so that the legend still tells them apart. The
+/// y range does not shrink to rounding noise (a flight with no lateral motion draws its flat lines
+/// in ±1), and the ticks carry the decimals a narrow range needs.
 pub fn line_plot(
     path: &Path,
     title: &str,
@@ -131,8 +134,18 @@ pub fn line_plot(
     if !(x1 > x0) {
         x1 = x0 + 1.0;
     }
-    let pad = if y1 > y0 { 0.05 * (y1 - y0) } else { 0.5 * y0.abs().max(1e-6) };
+    // A floor on the range: rounding noise (1e-17 in a symmetric flight's lateral states) is not
+    // a curve to magnify; a flat line is drawn in a range of ±1 (or ±10 %) about its value.
+    let scale = y0.abs().max(y1.abs());
+    if !(y1 - y0 > 1e-9 * (1.0 + scale)) {
+        let middle = if scale < 1e-9 { 0.0 } else { 0.5 * (y0 + y1) };
+        let half = (0.1 * middle.abs()).max(1.0);
+        (y0, y1) = (middle - half, middle + half);
+    }
+    let pad = 0.05 * (y1 - y0);
     let (y0, y1) = (y0 - pad, y1 + pad);
+    // Enough decimals for the ticks of a narrow range.
+    let decimals = (2.0 - (y1 - y0).log10().floor()).clamp(1.0, 12.0) as usize;
     let root = BitMapBackend::new(path, (900, 560)).into_drawing_area();
     root.fill(&WHITE)?;
     let mut chart = ChartBuilder::on(&root)
@@ -141,17 +154,31 @@ pub fn line_plot(
         .x_label_area_size(44)
         .y_label_area_size(70)
         .build_cartesian_2d(x0..x1, y0..y1)?;
-    chart.configure_mesh().x_desc(x_label).y_desc(y_label).label_style(("sans-serif", 14)).draw()?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        // No "-0.00": a tick within half the last decimal of zero is zero.
+        .y_label_formatter(&|v| {
+            let v = if v.abs() < 0.5 * 10f64.powi(-(decimals as i32)) { 0.0 } else { *v };
+            format!("{v:.decimals$}")
+        })
+        .label_style(("sans-serif", 14))
+        .draw()?;
+    // Pairs share a colour only where their line styles differ.
+    let paired = pair_colours && series.chunks(2).all(|p| p.len() == 1 || p[0].dashed != p[1].dashed);
     for (k, s) in series.iter().enumerate() {
-        let colour = PALETTE[if pair_colours { k / 2 } else { k } % PALETTE.len()];
+        let index = if paired { k / 2 } else { k };
+        let colour = PALETTE[index % PALETTE.len()];
         let style = ShapeStyle { color: colour.to_rgba(), filled: false, stroke_width: 2 };
-        let drawn = if s.dashed {
+        let dashed = s.dashed || (!paired && index / PALETTE.len() % 2 == 1);
+        let drawn = if dashed {
             chart.draw_series(DashedLineSeries::new(s.points.iter().copied(), 6, 4, style))?
         } else {
             chart.draw_series(LineSeries::new(s.points.iter().copied(), style))?
         };
         // The legend's sample drawn like its line: one stroke, or two dashes.
-        let (end, start) = if s.dashed { (8, 13) } else { (11, 10) };
+        let (end, start) = if dashed { (8, 13) } else { (11, 10) };
         drawn.label(s.label.clone()).legend(move |(x, y)| {
             EmptyElement::at((x, y))
                 + PathElement::new(vec![(0, 0), (end, 0)], style)
