@@ -285,7 +285,7 @@ fn camber_slopes(upper: &[[f64; 2]], lower: &[[f64; 2]], [x1, x2]: [f64; 2]) -> 
     let skip = usize::from(same(&lower[0], &upper[0]));
     outline.extend(&lower[skip..]);
     let curve = ArcSpline::new(&outline)?;
-    let (nose, end) = (curve.leftmost(), *curve.s.last()?);
+    let nose = curve.leftmost();
     let (x_le, y_le) = (curve.x(nose)[0], curve.y(nose)[0]);
     let x_te = 0.5 * (outline[0][0] + outline[outline.len() - 1][0]);
     let chord = x_te - x_le;
@@ -297,9 +297,9 @@ fn camber_slopes(upper: &[[f64; 2]], lower: &[[f64; 2]], [x1, x2]: [f64; 2]) -> 
     let (mut xc, mut yc) = (vec![0.0], vec![y_le / chord]);
     for i in 1..STATIONS {
         let x = x_le + chord * 0.5 * (1.0 - (std::f64::consts::PI * i as f64 / last).cos());
-        let (su, sl) = (curve.at_x(x, 0.0, nose), curve.at_x(x, nose, end));
+        let [upper, lower] = curve.sides_at(x, nose);
         xc.push((x - x_le) / chord);
-        yc.push(0.5 * (curve.y(su)[0] + curve.y(sl)[0]) / chord);
+        yc.push(0.5 * (upper + lower) / chord);
     }
     let points: Vec<[f64; 2]> = (0..STATIONS)
         .map(|i| {

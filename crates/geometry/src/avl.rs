@@ -271,11 +271,11 @@ impl Parser<'_> {
         }
         // A body wholly inside a surface's planform (within its radius of the surface's plane)
         // puts the surface's control points inside its source line's core.
-        for (body, line) in bodies.iter().zip(&body_lines) {
-            for surface in &surfaces {
-                let Ok(lattice) = Lattice::with_placement(std::slice::from_ref(surface), VortexPlacement::Avl) else {
-                    continue;
-                };
+        for surface in surfaces.iter().filter(|_| !bodies.is_empty()) {
+            let Ok(lattice) = Lattice::with_placement(std::slice::from_ref(surface), VortexPlacement::Avl) else {
+                continue;
+            };
+            for (body, line) in bodies.iter().zip(&body_lines) {
                 if body.lies_within(&lattice) {
                     self.warn(
                         *line,

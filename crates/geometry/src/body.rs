@@ -97,9 +97,7 @@ impl BodyShape {
     /// The thread line's ordinate and the thickness (diameter) at station `x`: the mean and the
     /// difference of the first side's and the second side's ordinates there.
     pub fn thread_and_thickness(&self, x: f64) -> (f64, f64) {
-        let end = *self.outline.s.last().expect("two knots at least");
-        let first = self.outline.y(self.outline.at_x(x, 0.0, self.nose))[0];
-        let second = self.outline.y(self.outline.at_x(x, self.nose, end))[0];
+        let [first, second] = self.outline.sides_at(x, self.nose);
         (0.5 * (first + second), first - second)
     }
 }

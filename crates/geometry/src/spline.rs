@@ -141,7 +141,7 @@ impl ArcSpline {
         if slope(a) > 0.0 || slope(b) < 0.0 {
             return self.s[k];
         }
-        for _ in 0..100 {
+        for _ in 0..64 {
             let m = 0.5 * (a + b);
             if slope(m) < 0.0 {
                 a = m;
@@ -150,6 +150,14 @@ impl ArcSpline {
             }
         }
         0.5 * (a + b)
+    }
+
+    /// The ordinates at station `x` of the curve's two sides about its leftmost point `nose`
+    /// (the first side from the start to the nose, the second from the nose to the end): an
+    /// outline's upper and lower surfaces.
+    pub fn sides_at(&self, x: f64, nose: f64) -> [f64; 2] {
+        let end = *self.s.last().expect("two knots at least");
+        [self.y(self.at_x(x, 0.0, nose))[0], self.y(self.at_x(x, nose, end))[0]]
     }
 
     /// The arc length in `[from, to]` where $x(s) = x$, by bisection (the branch taken as monotone

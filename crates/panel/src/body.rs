@@ -58,7 +58,6 @@ struct Segment {
 pub(crate) struct Bodies {
     segments: Vec<Segment>,
     ranges: Vec<std::ops::Range<usize>>,
-    pub(crate) names: Vec<String>,
     stretch: Stretch,
 }
 
@@ -92,7 +91,7 @@ impl Bodies {
             }
             ranges.push(start..segments.len());
         }
-        Self { segments, ranges, names: bodies.iter().map(|b| b.name.clone()).collect(), stretch }
+        Self { segments, ranges, stretch }
     }
 
     /// Whether the bodies are symmetric about y = 0: each one on the plane, or with its image

@@ -384,8 +384,8 @@ pub struct VortexLattice {
 fn reflect_influence(w: &Influence) -> Influence {
     let mut out = *w;
     out.row_mut(1).neg_mut();
-    for (c, sign) in [(1, -1.0), (3, -1.0), (5, -1.0)] {
-        out.column_mut(c).scale_mut(sign);
+    for c in [1, 3, 5] {
+        out.column_mut(c).neg_mut();
     }
     out
 }
@@ -581,11 +581,6 @@ impl VortexLattice {
         Ok(self)
     }
 
-    /// The names of the bodies beside the surfaces, in the order of [`VlmSolution::bodies`].
-    pub fn body_names(&self) -> &[String] {
-        self.bodies.as_ref().map_or(&[], |b| &b.bodies.names)
-    }
-
     /// The reference quantities.
     pub fn reference(&self) -> &Reference {
         &self.reference
@@ -747,8 +742,8 @@ impl VortexLattice {
             }
         }
         let body_loads = self.bodies.as_ref().map_or_else(Vec::new, |b| {
-            let rates: Vec<Motion> = variables.iter().map(|&v| onset.motion(Some(v))).collect();
-            b.bodies.loads(&onset.motion(None), &rates, flow.density)
+            let motions = column_motions(&onset, variables);
+            b.bodies.loads(&motions[0], &motions[1..], flow.density)
         });
         let sum = |c: usize, range: std::ops::Range<usize>| {
             range.fold((Vector3::zeros(), Vector3::zeros()), |(f, m), i| (f + loads[i][c].0, m + loads[i][c].1))
@@ -832,8 +827,13 @@ impl VortexLattice {
         motion: Option<&SurfaceMotion>,
     ) -> Mat<f64> {
         let panels = &self.lattice.panels;
+        // Taken once, not at every entry: the rows that hold a strip's circulation instead of
+        // tangency, and each column's onset (freestream and rotation) for the bodies' velocity.
+        let silent: Vec<bool> =
+            (0..self.len()).map(|j| self.horseshoes.without_equation(&self.lattice, j).is_some()).collect();
+        let motions = column_motions(onset, variables);
         Mat::from_fn(self.len(), 1 + variables.len(), |j, c| {
-            if self.horseshoes.without_equation(&self.lattice, j).is_some() {
+            if silent[j] {
                 return 0.0;
             }
             let p = &panels[j].control_point;
@@ -842,10 +842,9 @@ impl VortexLattice {
             // only the induced flow (and its own motion).
             let sees = self.lattice.surfaces[panels[j].surface].freestream_angles;
             // The bodies' velocity acts on every surface, NOALBE or not (as in AVL).
-            let body = |variable: Option<Variable>| {
-                self.bodies.as_ref().map_or(Vector3::zeros(), |b| b.control[j] * onset.motion(variable))
-            };
-            let air = body(None) + if sees { onset.relative(p, surface_velocity) } else { -surface_velocity };
+            let body =
+                |column: usize| self.bodies.as_ref().map_or(Vector3::zeros(), |b| b.control[j] * motions[column]);
+            let air = body(0) + if sees { onset.relative(p, surface_velocity) } else { -surface_velocity };
             if c == 0 {
                 return -air.dot(&normals[j]);
             }
@@ -863,7 +862,7 @@ impl VortexLattice {
                     .sum(),
                 v => {
                     let rate = if sees { onset.rate(v, p) } else { Vector3::zeros() };
-                    -(rate + body(Some(v))).dot(&normals[j])
+                    -(rate + body(c)).dot(&normals[j])
                 }
             }
         })
@@ -882,15 +881,15 @@ impl VortexLattice {
     ) -> Vec<Columns> {
         let reference = onset.reference;
         let induced = self.induced_at_force_points(gamma);
+        let motions = column_motions(onset, variables);
         (0..self.len())
             .map(|i| {
                 let p = &self.lattice.panels[i];
                 let (mid, l) = (p.force_point, p.bound[1] - p.bound[0]);
-                let body = |variable: Option<Variable>| {
-                    self.bodies.as_ref().map_or(Vector3::zeros(), |b| b.force[i] * onset.motion(variable))
-                };
+                let body =
+                    |column: usize| self.bodies.as_ref().map_or(Vector3::zeros(), |b| b.force[i] * motions[column]);
                 let v0 =
-                    onset.relative(&mid, motion.map_or(Vector3::zeros(), |m| m.force(i))) + induced[i][0] + body(None);
+                    onset.relative(&mid, motion.map_or(Vector3::zeros(), |m| m.force(i))) + induced[i][0] + body(0);
                 let legs = if self.leg_forces { self.leg_pieces(i, motion) } else { Vec::new() };
                 let mut out = Vec::with_capacity(1 + variables.len());
                 for c in 0..=variables.len() {
@@ -906,7 +905,7 @@ impl VortexLattice {
                         }
                     } else {
                         let variable = variables[c - 1];
-                        let dv = onset.rate(variable, &mid) + induced[i][c] + body(Some(variable));
+                        let dv = onset.rate(variable, &mid) + induced[i][c] + body(c);
                         add(&mid, rho * (gamma[(i, c)] * v0.cross(&l) + gamma[(i, 0)] * dv.cross(&l)));
                         for (point, piece, velocity) in &legs {
                             let (v, dv) = (onset.relative(point, *velocity), onset.rate(variable, point));
@@ -1334,6 +1333,11 @@ impl Onset {
 
 /// The freestream and the rotation, stacked (geometry axes).
 type Motion = nalgebra::SMatrix<f64, 6, 1>;
+
+/// Each column's onset motion: the flow's (column 0), then its rate along each variable.
+fn column_motions(onset: &Onset, variables: &[Variable]) -> Vec<Motion> {
+    std::iter::once(None).chain(variables.iter().map(|&v| Some(v))).map(|v| onset.motion(v)).collect()
+}
 
 /// A flow variable to differentiate with respect to.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -163,6 +163,17 @@ fn claf_scales_the_lift_slope() {
     assert!((ratio / lifting_line - 1.0).abs() < 0.005, "{ratio} against {lifting_line}");
 }
 
+/// The rows of an AVL strip table (`FS`): j, Yle, Chord, Area, c cl, ai, cl_norm, cl, cd, cdv,
+/// cm_c/4, cm_LE, C.P.x/c.
+fn avl_strip_rows(file: &str) -> Vec<Vec<f64>> {
+    std::fs::read_to_string(folder().join(file))
+        .unwrap()
+        .lines()
+        .filter_map(|l| l.split_whitespace().map(|w| w.parse::<f64>().ok()).collect::<Option<Vec<f64>>>())
+        .filter(|v| v.len() == 13)
+        .collect()
+}
+
 /// The strip loads beside AVL's strip table (`FS`) of `vanilla.avl` at α = 3°, strip by strip
 /// (matched by spanwise station, chord and area): c·cl and cl within 0.5 % or 0.002, cd within
 /// 0.001, the quarter-chord moment within 2 % or 0.002 (here the legs' forces are taken at the
@@ -177,13 +188,7 @@ fn strip_loads_are_avls() {
     )
     .unwrap();
     let s = model.solve(&morph_panel::FlowCondition::new(1.0, 3f64.to_radians())).unwrap();
-    let text = std::fs::read_to_string(folder().join("vanilla_strips_alpha3.txt")).unwrap();
-    // Rows: j, Yle, Chord, Area, c cl, ai, cl_norm, cl, cd, cdv, cm_c/4, cm_LE, C.P.x/c.
-    let rows: Vec<Vec<f64>> = text
-        .lines()
-        .filter_map(|l| l.split_whitespace().map(|w| w.parse::<f64>().ok()).collect::<Option<Vec<f64>>>())
-        .filter(|v| v.len() == 13)
-        .collect();
+    let rows = avl_strip_rows("vanilla_strips_alpha3.txt");
     assert_eq!(rows.len(), s.strips.len());
     let near = |a: f64, b: f64, relative: f64, absolute: f64| (a - b).abs() <= (relative * b.abs()).max(absolute);
     for r in &rows {
@@ -213,12 +218,7 @@ fn viscous_strip_drag_is_avls() {
     let geometry = AvlGeometry::read(&folder().join("testcd.avl")).unwrap();
     let model = morph_panel::avl_model(&geometry, geometry.reference, 0.0).unwrap();
     let s = model.solve(&morph_panel::FlowCondition::new(1.0, 3f64.to_radians())).unwrap();
-    let text = std::fs::read_to_string(folder().join("testcd_strips_alpha3.txt")).unwrap();
-    let rows: Vec<Vec<f64>> = text
-        .lines()
-        .filter_map(|l| l.split_whitespace().map(|w| w.parse::<f64>().ok()).collect::<Option<Vec<f64>>>())
-        .filter(|v| v.len() == 13)
-        .collect();
+    let rows = avl_strip_rows("testcd_strips_alpha3.txt");
     assert_eq!(rows.len(), 10);
     for r in &rows {
         let ours = s

@@ -8,14 +8,12 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 AVL=${AVL:-avl}
-for file in *.avl; do
-  name=${file%.avl}
-  for case in "3 2" "6 -4"; do
-    set -- $case
-    out="${name}_alpha${1}_beta${2}.txt"
-    printf 'LOAD %s\nOPER\nA A %s\nB B %s\nX\nST\n\nQUIT\n' "$file" "$1" "$2" | timeout 60 "$AVL" > /tmp/avl_full.txt 2>&1 || true
-    # The print after ST: its total forces and its derivatives, through the neutral point.
-    python3 - "$out" <<'PY'
+
+# Runs AVL on the commands in $1 and keeps the print after its last ST in file $2: its total
+# forces and its derivatives, through the neutral point.
+st_print() {
+  printf "$1" | timeout 60 "$AVL" > /tmp/avl_full.txt 2>&1 || true
+  python3 - "$2" <<'PY'
 import sys
 text = open("/tmp/avl_full.txt", errors="replace").read()
 start = text.rfind(" Vortex Lattice Output -- Total Forces")
@@ -25,6 +23,14 @@ if start < 0 or end < 0:
 end = text.find("\n", end)
 open(sys.argv[1], "w").write(text[start:end + 1])
 PY
+}
+
+for file in *.avl; do
+  name=${file%.avl}
+  for case in "3 2" "6 -4"; do
+    set -- $case
+    out="${name}_alpha${1}_beta${2}.txt"
+    st_print "LOAD $file\nOPER\nA A $1\nB B $2\nX\nST\n\nQUIT\n" "$out"
   done
 done
 # The half models (IYsym = 1: ellip, ellip2, testcd, testdes) also at β = 0: at β ≠ 0 AVL's half
@@ -32,17 +38,7 @@ done
 for name in ellip ellip2 testcd testdes; do
   for alpha in 3 6; do
     out="${name}_alpha${alpha}_beta0.txt"
-    printf 'LOAD %s.avl\nOPER\nA A %s\nX\nST\n\nQUIT\n' "$name" "$alpha" | timeout 60 "$AVL" > /tmp/avl_full.txt 2>&1 || true
-    python3 - "$out" <<'PY'
-import sys
-text = open("/tmp/avl_full.txt", errors="replace").read()
-start = text.rfind(" Vortex Lattice Output -- Total Forces")
-end = text.find("Neutral point", start)
-if start < 0 or end < 0:
-    sys.exit(f"no ST print for {sys.argv[1]}")
-end = text.find("\n", end)
-open(sys.argv[1], "w").write(text[start:end + 1])
-PY
+    st_print "LOAD $name.avl\nOPER\nA A $alpha\nX\nST\n\nQUIT\n" "$out"
   done
 done
 # The Prandtl–Glauert cases: the 737 at Mach 0.3 and 0.6 and the square wing at 0.5 (OPER's
@@ -53,25 +49,15 @@ for mach_case in "b737 0.3" "b737 0.6" "square 0.5"; do
   for case in "3 2" "6 -4"; do
     set -- $case
     out="${name}_mach${mach}_alpha${1}_beta${2}.txt"
-    printf 'LOAD %s.avl\nOPER\nM\nMN %s\n\nA A %s\nB B %s\nX\nST\n\nQUIT\n' "$name" "$mach" "$1" "$2" | timeout 60 "$AVL" > /tmp/avl_full.txt 2>&1 || true
-    python3 - "$out" <<'PY'
-import sys
-text = open("/tmp/avl_full.txt", errors="replace").read()
-start = text.rfind(" Vortex Lattice Output -- Total Forces")
-end = text.find("Neutral point", start)
-if start < 0 or end < 0:
-    sys.exit(f"no ST print for {sys.argv[1]}")
-end = text.find("\n", end)
-open(sys.argv[1], "w").write(text[start:end + 1])
-PY
+    st_print "LOAD $name.avl\nOPER\nM\nMN $mach\n\nA A $1\nB B $2\nX\nST\n\nQUIT\n" "$out"
   done
 done
-# AVL's strip table (FS) of vanilla.avl at α = 3°, for the strip loads.
-printf 'LOAD vanilla.avl\nOPER\nA A 3\nX\nFS\n\nQUIT\n' | timeout 60 "$AVL" > /tmp/avl_full.txt 2>&1 || true
-sed -n "/Surface and Strip Forces by surface/,/^ ------/p" /tmp/avl_full.txt | sed "$ d" > vanilla_strips_alpha3.txt
-# And of testcd.avl (its CDCL polar: each strip's viscous cd) at α = 3°.
-printf 'LOAD testcd.avl\nOPER\nA A 3\nX\nFS\n\nQUIT\n' | timeout 60 "$AVL" > /tmp/avl_full.txt 2>&1 || true
-sed -n "/Surface and Strip Forces by surface/,/^ ------/p" /tmp/avl_full.txt | sed "$ d" > testcd_strips_alpha3.txt
+# AVL's strip table (FS) at α = 3° of vanilla.avl (the strip loads) and testcd.avl (its CDCL
+# polar: each strip's viscous cd).
+for name in vanilla testcd; do
+  printf "LOAD $name.avl\nOPER\nA A 3\nX\nFS\n\nQUIT\n" | timeout 60 "$AVL" > /tmp/avl_full.txt 2>&1 || true
+  sed -n "/Surface and Strip Forces by surface/,/^ ------/p" /tmp/avl_full.txt | sed "$ d" > "${name}_strips_alpha3.txt"
+done
 # AVL's solution of every run case of every run file (CASE, then each case selected and executed).
 for run in *.run; do
   name=${run%.run}
