@@ -42,6 +42,7 @@ mod avl_placement;
 pub mod avl_run;
 pub mod axes;
 pub mod body;
+mod crossing;
 pub mod definition;
 pub mod error;
 pub mod lattice;

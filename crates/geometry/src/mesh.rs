@@ -91,6 +91,8 @@ pub struct SurfaceMesh {
     pub grids: Vec<PanelGrid>,
     /// Wake panels.
     pub wake: Vec<WakePanel>,
+    /// The surfaces' names, by index ([`MeshPanel::surface`]).
+    pub surface_names: Vec<String>,
     /// The controls and the upper- and lower-surface panels they deflect (the same rule as the
     /// vortex lattice's: each panel by its share of chord behind the hinge), in order of first
     /// appearance.
@@ -106,8 +108,55 @@ impl SurfaceMesh {
         let mut mesh = SurfaceMesh::default();
         for (index, surface) in surfaces.iter().enumerate() {
             mesh.add_surface(index, surface, wake_length)?;
+            mesh.surface_names.push(surface.wing.name.clone());
         }
         Ok(mesh)
+    }
+
+    /// The pairs (surface whose wake, surface it passes through) where a wake panel, thickened
+    /// by half its width either side, runs through another closed surface. A flat doublet wake through a body whose
+    /// interior potential the panel method holds constant makes that condition impossible to
+    /// meet, and the solution is not to be trusted there (it spikes with the shape).
+    pub fn wake_crossings(&self) -> Vec<(usize, usize)> {
+        let bodies = crate::crossing::Bodies::of(self);
+        let mut pairs: Vec<(usize, usize)> = Vec::new();
+        for w in &self.wake {
+            let own = self.panels[w.upper].surface;
+            let [p, q, _, far] = w.corners;
+            let (length, x) = ((far - p).norm(), (far - p).normalize());
+            // The sheet thickened by half its strip's width either side: a sheet that close to a
+            // skin puts its edges' vortex lines beside the skin's control points.
+            let h = 0.5 * (q - p).norm() * (q - p).cross(&x).normalize();
+            let lines =
+                [0.0, 0.25, 0.5, 0.75, 1.0].into_iter().flat_map(|f| [-1.0, 0.0, 1.0].map(|k| p + (q - p) * f + h * k));
+            for start in lines {
+                for (body, stretch) in bodies.inside_along(start, x, own) {
+                    if stretch[0] < length && !pairs.contains(&(own, body)) {
+                        pairs.push((own, body));
+                    }
+                }
+            }
+        }
+        pairs
+    }
+
+    /// The pairs of surfaces whose closed meshes overlap or share a face: a panel's centroid,
+    /// moved a hair outward, lies inside the other surface (two surfaces meeting at a fold, a fin
+    /// standing inside a tail). The panel method needs every closed mesh apart.
+    pub fn overlaps(&self) -> Vec<(usize, usize)> {
+        let bodies = crate::crossing::Bodies::of(self);
+        let size = self.vertices.iter().fold(0.0f64, |m, v| m.max(v.amax())).max(1e-12);
+        let mut pairs: Vec<(usize, usize)> = Vec::new();
+        for panel in &self.panels {
+            let point = panel.centroid + panel.normal * (1e-7 * size);
+            if let Some(other) = bodies.containing(point, panel.surface) {
+                let pair = (panel.surface.min(other), panel.surface.max(other));
+                if !pairs.contains(&pair) {
+                    pairs.push(pair);
+                }
+            }
+        }
+        pairs
     }
 
     fn add_surface(&mut self, index: usize, surface: &LiftingSurface, wake_length: f64) -> Result<()> {

@@ -102,6 +102,41 @@ pub enum PanelError {
     /// A model's cache was left poisoned by a panic in another thread.
     #[error("{0} was poisoned by a panic in another thread")]
     Poisoned(&'static str),
+    /// A surface's flat wake passes through another surface, where the panel method's
+    /// constant interior potential cannot hold.
+    #[error("the wake of {wake:?} passes through {surface:?}: the panel method's flat wake cannot pass through a surface (move it out of the wake's path, or use the vortex lattice)")]
+    WakeThroughSurface {
+        /// The surface whose wake it is.
+        wake: String,
+        /// The surface it passes through.
+        surface: String,
+    },
+    /// Two surfaces' closed meshes overlap or share a face.
+    #[error("surfaces {first:?} and {second:?} overlap or share a face: the panel method needs every closed surface apart (fold one surface about a hinge rather than joining two, and stand a fin on a tail's skin, not inside it)")]
+    SurfacesOverlap {
+        /// One surface.
+        first: String,
+        /// The other.
+        second: String,
+    },
+    /// A derivative outside its physical bounds: the solution is not to be trusted.
+    #[error("{name} = {value:.4} is outside its physical bounds ({bounds})")]
+    Unphysical {
+        /// The derivative's name.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// The bounds, in words.
+        bounds: String,
+    },
+    /// An error at one node of a database, named by its parameter values.
+    #[error("at {node}: {source}")]
+    AtNode {
+        /// The node's parameter values, `name = value` each.
+        node: String,
+        /// What went wrong there.
+        source: Box<PanelError>,
+    },
     /// A result came out non-finite.
     #[error("the solution is not finite ({0})")]
     NonFinite(&'static str),

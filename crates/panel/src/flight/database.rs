@@ -164,7 +164,65 @@ pub fn coefficients(definition: &AircraftDefinition, p: &[f64], options: &Databa
             (zero, with_far_field_drag(at), d)
         }
     };
+    physical_bounds(&geometry, &d)?;
     Ok(row(definition, &zero, &at, &d, options.alpha, &geometry.reference))
+}
+
+/// How far above its upper bound (from lifting-line and strip theory) a derivative may lie before
+/// the solution is called unphysical: the bounds already assume the most lift a section can give.
+const BOUND_MARGIN: f64 = 1.3;
+
+/// Refuses derivatives no attached potential flow of this geometry can give, so that a solver
+/// failing on a shape is an error rather than a number in a table:
+/// $0 \le C_{L\alpha} \le 1.3\sum_i 2\pi \frac{A_i}{A_i + 2}\frac{S_i}{S}$ over the
+/// surfaces (each with its own area $S_i$ and aspect ratio $A_i$), and
+/// $|C_{l_p}| \le 1.3\,\frac{4\pi}{S b^2}\int c\,r^2\,ds$, strip theory's roll damping at a lift
+/// slope of $2\pi$ with every strip at its whole distance $r$ from the roll axis.
+pub fn physical_bounds(geometry: &morph_geometry::Aircraft, d: &StabilityDerivatives) -> Result<()> {
+    let r = &geometry.reference;
+    let lift_slope: f64 = geometry
+        .surfaces
+        .iter()
+        .map(|s| {
+            let (area, aspect) = (s.wing.area(), s.wing.aspect_ratio());
+            2.0 * std::f64::consts::PI * aspect / (aspect + 2.0) * area / r.area
+        })
+        .sum();
+    let cla = d.alpha.lift;
+    if !(0.0..=BOUND_MARGIN * lift_slope).contains(&cla) {
+        return Err(PanelError::Unphysical {
+            name: "CL_alpha",
+            value: cla,
+            bounds: format!("0 to {:.3} /rad, 1.3 times the surfaces' lifting-line slopes", BOUND_MARGIN * lift_slope),
+        });
+    }
+    // ∫ c r² ds over every segment by Simpson's rule (exact: c is linear and r² quadratic along it).
+    let mut moment = 0.0;
+    for surface in &geometry.surfaces {
+        for half in surface.wing.halves() {
+            for pair in half.sections.windows(2) {
+                let (a, b) = (&pair[0], &pair[1]);
+                let quarter = |f: f64| {
+                    let le = a.leading_edge + (b.leading_edge - a.leading_edge) * f;
+                    let c = a.chord + (b.chord - a.chord) * f;
+                    let at = le + nalgebra::Vector3::x() * (0.25 * c) - r.point;
+                    c * (at.y * at.y + at.z * at.z)
+                };
+                let d = b.leading_edge - a.leading_edge;
+                moment += d.y.hypot(d.z) / 6.0 * (quarter(0.0) + 4.0 * quarter(0.5) + quarter(1.0));
+            }
+        }
+    }
+    let strip = 4.0 * std::f64::consts::PI * moment / (r.area * r.span * r.span);
+    let clp = d.roll_rate.roll;
+    if !(clp.abs() <= BOUND_MARGIN * strip) {
+        return Err(PanelError::Unphysical {
+            name: "Cl_p",
+            value: clp,
+            bounds: format!("|Cl_p| up to {:.3}, 1.3 times strip theory's at a lift slope of 2π", BOUND_MARGIN * strip),
+        });
+    }
+    Ok(())
 }
 
 fn row(
@@ -241,7 +299,11 @@ pub fn build_shard(
     let rows = states[nodes.clone()]
         .par_iter()
         .map(|s| {
-            let row = coefficients(definition, s.values(), options);
+            let row = coefficients(definition, s.values(), options).map_err(|e| {
+                let names = definition.parameters.iter().map(|p| p.name.as_str());
+                let node: Vec<String> = names.zip(s.values()).map(|(n, v)| format!("{n} = {v:.6}")).collect();
+                PanelError::AtNode { node: node.join(", "), source: Box::new(e) }
+            });
             progress(done.fetch_add(1, Ordering::Relaxed) + 1, nodes.len());
             row
         })
@@ -287,4 +349,34 @@ pub fn merge(definition: &AircraftDefinition, grid: &Grid, shards: &[Shard]) -> 
         tables.insert(key, values)?;
     }
     Ok(tables)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use morph_geometry::definition::SurfaceDefinition;
+
+    /// The bounds pass the lattice's own derivatives of a plain wing and refuse a lift slope or a
+    /// roll damping no potential flow of it gives. A rectangle of aspect ratio 8: lifting line
+    /// 2π·8/10 = 5.03 /rad; strip theory's |Cl_p| = 2π/6 = 1.047 (exact for a rectangle).
+    #[test]
+    fn physical_bounds_pass_the_lattice_and_refuse_a_spike() {
+        let p = morph_geometry::MorphParameters::rectangular(2.0, 0.25, 0.12);
+        let surface = SurfaceDefinition::wing("wing", p);
+        let wing = surface.build(&[], &[]).unwrap();
+        let geometry =
+            morph_geometry::Aircraft::from_surfaces("wing", vec![SurfaceDefinition::panelled(wing, 6, 12)]).unwrap();
+        let lattice =
+            VortexLattice::new(Lattice::new(&geometry.surfaces).unwrap(), geometry.reference, VlmOptions::default())
+                .unwrap();
+        let (_, d) = lattice.derivatives(&FlowCondition::new(10.0, 0.05)).unwrap();
+        physical_bounds(&geometry, &d).unwrap();
+        let spiked = StabilityDerivatives { alpha: Coefficients { lift: 1.31 * 5.0265, ..d.alpha }, ..d.clone() };
+        assert!(matches!(physical_bounds(&geometry, &spiked), Err(PanelError::Unphysical { name: "CL_alpha", .. })));
+        let damped = StabilityDerivatives {
+            roll_rate: Coefficients { roll: -1.31 * std::f64::consts::FRAC_PI_3, ..d.roll_rate },
+            ..d
+        };
+        assert!(matches!(physical_bounds(&geometry, &damped), Err(PanelError::Unphysical { name: "Cl_p", .. })));
+    }
 }

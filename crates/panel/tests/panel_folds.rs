@@ -1,0 +1,114 @@
+//! The panel method on folded and rolled wings: smooth in the angle, the vortex lattice's
+//! metamorphic relation for a rolled wing, and refusals where its flat wake or two surfaces would
+//! make the solution meaningless.
+
+use morph_geometry::wing::Layout;
+use morph_geometry::{Airfoil, LiftingSurface, Naca4, Reference, Section, Spacing, SurfaceMesh, Wing};
+use morph_panel::source_doublet::{PanelMethod, PanelOptions};
+use morph_panel::{FlowCondition, PanelError};
+use nalgebra::Vector3;
+
+/// A rectangular half of semispan `s` and unit chord from `root`, rolled up by `dihedral` about
+/// its root chord (the panel keeps its length).
+fn half(root: Vector3<f64>, s: f64, dihedral: f64, thickness: f64) -> Vec<Section> {
+    let airfoil = Airfoil::Naca4(Naca4::new(0.0, 0.4, thickness).unwrap());
+    let tip = root + Vector3::new(0.0, s * dihedral.cos(), s * dihedral.sin());
+    vec![Section::new(root, 1.0, 0.0, airfoil.clone()).unwrap(), Section::new(tip, 1.0, 0.0, airfoil).unwrap()]
+}
+
+fn reference() -> Reference {
+    Reference { area: 6.0, chord: 1.0, span: 6.0, point: Vector3::new(0.25, 0.0, 0.0) }
+}
+
+fn model(surfaces: Vec<LiftingSurface>) -> Result<PanelMethod, PanelError> {
+    PanelMethod::new(SurfaceMesh::closed(&surfaces, 60.0)?, reference(), PanelOptions::default())
+}
+
+fn lift_slope(dihedral: f64, thickness: f64) -> f64 {
+    let wing = Wing::new("wing", half(Vector3::zeros(), 3.0, dihedral, thickness), Layout::Mirrored).unwrap();
+    let m = model(vec![LiftingSurface::new(wing, 10, 8, Spacing::Cosine)]).unwrap();
+    m.derivatives(&FlowCondition::new(1.0, 0.05)).unwrap().1.alpha.lift
+}
+
+/// Rolling each half up by Γ turns the normal velocity and the lift by cos Γ each, so
+/// C_Lα / cos²Γ stays the flat wing's but for the halves' mutual influence, which grows with Γ
+/// (measured: +1.2 % at 5° and +2.7 % at 10° at 6 % thickness, +1.0 % and +2.0 % at 15 %; the
+/// lattice gives up to 2.6 % at 15°): within 2 % to 5° and 3 % at 10°, thin and thick; and C_Lα is smooth in Γ every degree from 0 to 60° (its second difference within
+/// 0.5 % of its value: a spike at one angle, as a wake or mirror image meeting panels would give,
+/// is tens of per cent).
+#[test]
+fn a_rolled_wing_keeps_its_lift_slope_over_cos_squared_and_is_smooth_in_the_angle() {
+    for thickness in [0.06, 0.15] {
+        let flat = lift_slope(0.0, thickness);
+        for degrees in [5.0f64, 10.0] {
+            let g = degrees.to_radians();
+            let ratio = lift_slope(g, thickness) / (flat * g.cos().powi(2));
+            let tolerance = if degrees <= 5.0 { 0.02 } else { 0.03 };
+            assert!((ratio - 1.0).abs() < tolerance, "t/c {thickness}, Γ = {degrees}°: {ratio}");
+        }
+    }
+    let slopes: Vec<f64> = (0..=60).map(|d| lift_slope(f64::from(d).to_radians(), 0.12)).collect();
+    for (k, w) in slopes.windows(3).enumerate() {
+        let curvature = (w[0] - 2.0 * w[1] + w[2]).abs() / w[1];
+        assert!(curvature < 5e-3, "Γ = {}°: C_Lα {:?}, second difference {curvature}", k + 1, w);
+    }
+}
+
+fn tail(z: f64) -> LiftingSurface {
+    let airfoil = Airfoil::Naca4(Naca4::new(0.0, 0.4, 0.09).unwrap());
+    let section = |y: f64| Section::new(Vector3::new(4.0, y, z), 0.6, 0.0, airfoil.clone()).unwrap();
+    LiftingSurface::new(
+        Wing::new("tail", vec![section(0.0), section(1.0)], Layout::Mirrored).unwrap(),
+        8,
+        4,
+        Spacing::Cosine,
+    )
+}
+
+fn flat_wing(dihedral: f64) -> LiftingSurface {
+    let wing = Wing::new("wing", half(Vector3::zeros(), 3.0, dihedral, 0.12), Layout::Mirrored).unwrap();
+    LiftingSurface::new(wing, 8, 6, Spacing::Cosine)
+}
+
+/// A wing's flat wake through a tail (in the wing's plane, or crossed by a wing with dihedral
+/// whose wake rises through it) is refused naming both: the tail's constant interior potential
+/// cannot hold across the wake's jump, and the lift slope it gave spiked from 5 to 116 /rad at
+/// particular angles. The same tail well above the wake solves.
+#[test]
+fn a_wake_through_a_tail_is_refused_naming_both() {
+    for (z, dihedral) in [(0.0, 0.0), (0.3, 10f64.to_radians())] {
+        match model(vec![flat_wing(dihedral), tail(z)]) {
+            Err(PanelError::WakeThroughSurface { wake, surface }) => {
+                assert_eq!((wake.as_str(), surface.as_str()), ("wing", "tail"))
+            }
+            other => panic!("tail at z = {z}, Γ = {dihedral}: {:?}", other.err()),
+        }
+    }
+    let clear = model(vec![flat_wing(0.0), tail(0.6)]).unwrap();
+    assert!(clear.derivatives(&FlowCondition::new(1.0, 0.05)).unwrap().1.alpha.lift > 0.0);
+}
+
+/// Two surfaces meeting at a fold (the outer panel's root section on the inner panel's tip) and
+/// a fin standing inside a tail are refused naming both.
+#[test]
+fn surfaces_that_share_a_face_or_overlap_are_refused_naming_both() {
+    let inner = Wing::new("inner", half(Vector3::zeros(), 1.5, 0.0, 0.12), Layout::Mirrored).unwrap();
+    let outer = Wing::new("outer", half(Vector3::new(0.0, 1.5, 0.0), 1.5, 0.5, 0.12), Layout::Mirrored).unwrap();
+    let surfaces =
+        vec![LiftingSurface::new(inner, 8, 4, Spacing::Cosine), LiftingSurface::new(outer, 8, 4, Spacing::Cosine)];
+    match model(surfaces) {
+        Err(PanelError::SurfacesOverlap { first, second }) => {
+            assert_eq!((first.as_str(), second.as_str()), ("inner", "outer"))
+        }
+        other => panic!("{:?}", other.err()),
+    }
+    let airfoil = Airfoil::Naca4(Naca4::new(0.0, 0.4, 0.09).unwrap());
+    let fin_section = |z: f64| Section::new(Vector3::new(4.0, 0.0, z), 0.6, 0.0, airfoil.clone()).unwrap();
+    let fin = Wing::new("fin", vec![fin_section(0.3), fin_section(1.0)], Layout::Single).unwrap();
+    match model(vec![tail(0.3), LiftingSurface::new(fin, 8, 4, Spacing::Cosine)]) {
+        Err(PanelError::SurfacesOverlap { first, second }) => {
+            assert_eq!((first.as_str(), second.as_str()), ("tail", "fin"))
+        }
+        other => panic!("{:?}", other.err()),
+    }
+}
