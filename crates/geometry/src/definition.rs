@@ -243,6 +243,34 @@ pub struct SurfaceDefinition {
     /// the database; the flight model's `cd0` is added on top of it, so give one or the other.
     #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
     pub polar: Option<[f64; 6]>,
+    /// A fold: the part of each half outboard of a span station turned rigidly about a hinge line
+    /// (a folding tip, a gull wing), so that the folded panel keeps its length. `shape.dihedral`
+    /// is the projected-span dihedral of the whole half and stays as it is.
+    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
+    pub fold: Option<FoldDefinition>,
+}
+
+/// A hinge that turns the outer part of a surface's half ([`SurfaceDefinition::fold`]).
+///
+/// The sections outboard of the station turn about the hinge line with the panel; their chords
+/// stay streamwise (along x), which is the rigid turn for a hinge along x (a streamwise fold
+/// line, the usual one) and keeps the sections' incidence for any other. The left half folds
+/// as the mirror image of the right. Masses on the folding part turn with it through their own
+/// `pivot` (the same point, axis and angle).
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct FoldDefinition {
+    /// The hinge's span station, a fraction of the half (`0 <= at < 1`): sections outboard of it
+    /// turn, and a section is put there.
+    pub at: f64,
+    /// Two points of the hinge line, geometry axes, m, right half (default: the line along x
+    /// through the leading edge at the station); the turn is right-handed about the first to
+    /// the second.
+    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
+    pub hinge: Option<[[f64; 3]; 2]>,
+    /// The fold angle, rad: positive raises the tip of the right half about a hinge along +x.
+    pub angle: Value,
 }
 
 /// The shape freedoms of a surface, each a [`Value`] (the fields of [`MorphParameters`]).
@@ -354,6 +382,7 @@ impl SurfaceDefinition {
             lattice: LatticeDensity::default(),
             left: None,
             polar: None,
+            fold: None,
         }
     }
 
@@ -437,6 +466,7 @@ impl SurfaceDefinition {
         for c in &self.controls {
             cuts.extend([c.from, c.to]);
         }
+        cuts.extend(self.fold.as_ref().map(|f| f.at));
         cuts.sort_by(f64::total_cmp);
         cuts.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
         let airfoil = Airfoil::Naca4(planform.section()?);
@@ -462,6 +492,20 @@ impl SurfaceDefinition {
                 });
             }
             sections.push(section);
+        }
+        if let Some(fold) = &self.fold {
+            let le = |eta: f64| place(root.leading_edge + (tip.leading_edge - root.leading_edge) * eta);
+            let (point, axis) = match fold.hinge {
+                Some([a, b]) => (Vector3::from(a), Vector3::from(b) - Vector3::from(a)),
+                None => (le(fold.at), Vector3::x()),
+            };
+            let turn =
+                nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), fold.angle.at(names, p));
+            for (section, &eta) in sections.iter_mut().zip(&cuts) {
+                if eta > fold.at + 1e-12 {
+                    section.leading_edge = point + turn * (section.leading_edge - point);
+                }
+            }
         }
         Ok(sections)
     }
@@ -721,6 +765,19 @@ impl AircraftDefinition {
                             c.name, c.from, c.to, d.from, d.to
                         ),
                     ));
+                }
+            }
+            if let Some(fold) = &s.fold {
+                let f = format!("{field}.fold");
+                fold.angle.check(&format!("{f}.angle"), names)?;
+                if !(0.0..1.0).contains(&fold.at) {
+                    return Err(invalid(&format!("{f}.at"), "needs 0 <= at < 1"));
+                }
+                if let Some([a, b]) = fold.hinge {
+                    let finite = a.iter().chain(&b).all(|v| v.is_finite());
+                    if !finite || !((Vector3::from(b) - Vector3::from(a)).norm() > 1e-9) {
+                        return Err(invalid(&format!("{f}.hinge"), "needs two finite, distinct points"));
+                    }
                 }
             }
             if s.lattice.chordwise == 0 || s.lattice.spanwise == 0 || s.lattice.chordwise * s.lattice.spanwise > 100_000
@@ -1094,5 +1151,32 @@ mod tests {
         let w = fin.build(&[], &[]).unwrap();
         assert!(!w.is_mirrored());
         assert!((w.sections()[1].leading_edge.z - 0.3).abs() < 1e-12 && w.sections()[1].leading_edge.y.abs() < 1e-12);
+    }
+
+    /// A fold turns the outer part about its hinge and keeps its length: at 90° about the default
+    /// streamwise hinge the tip stands straight up above the hinge station, the left half's down
+    /// side mirrored; about a hinge line given by two points, the turned sections keep their
+    /// distance from that line.
+    #[test]
+    fn a_fold_turns_the_outer_part_and_keeps_its_length() {
+        let mut wing = SurfaceDefinition::wing("wing", MorphParameters::rectangular(2.0, 0.3, 0.12));
+        let names = vec!["fold".to_string()];
+        wing.fold = Some(FoldDefinition { at: 0.6, hinge: None, angle: Value::linear(0.0, &[("fold", 1.0)]) });
+        let length =
+            |w: &Wing| w.sections().windows(2).map(|p| (p[1].leading_edge - p[0].leading_edge).norm()).sum::<f64>();
+        for angle in [0.0, 0.4, 1.2, std::f64::consts::FRAC_PI_2] {
+            let w = wing.build(&names, &[angle]).unwrap();
+            assert!((length(&w) - 1.0).abs() < 1e-12, "{angle}: {}", length(&w));
+            let tip = w.sections().last().unwrap().leading_edge;
+            assert!((tip.y - (0.6 + 0.4 * angle.cos())).abs() < 1e-12 && (tip.z - 0.4 * angle.sin()).abs() < 1e-12);
+        }
+        let mut skew = wing.clone();
+        let (a, b) = (Vector3::new(0.0, 0.6, 0.0), Vector3::new(0.3, 0.7, 0.0));
+        skew.fold = Some(FoldDefinition { at: 0.6, hinge: Some([a.into(), b.into()]), angle: Value::Fixed(0.5) });
+        let (flat, turned) = (wing.build(&names, &[0.0]).unwrap(), skew.build(&names, &[0.0]).unwrap());
+        let axis = (b - a).normalize();
+        let distance = |p: Vector3<f64>| (p - a - axis * (p - a).dot(&axis)).norm();
+        let (f, t) = (flat.sections().last().unwrap().leading_edge, turned.sections().last().unwrap().leading_edge);
+        assert!((distance(f) - distance(t)).abs() < 1e-12 && t.z > 0.1);
     }
 }

@@ -2,8 +2,11 @@
 //! metamorphic relation for a rolled wing, and refusals where its flat wake or two surfaces would
 //! make the solution meaningless.
 
+use morph_dynamics_core::coefficient::{Coefficient, Load, Variable};
+use morph_geometry::definition::AircraftDefinition;
 use morph_geometry::wing::Layout;
 use morph_geometry::{Airfoil, LiftingSurface, Naca4, Reference, Section, Spacing, SurfaceMesh, Wing};
+use morph_panel::flight::database::{self, DatabaseOptions, Method};
 use morph_panel::source_doublet::{PanelMethod, PanelOptions};
 use morph_panel::{FlowCondition, PanelError};
 use nalgebra::Vector3;
@@ -110,5 +113,67 @@ fn surfaces_that_share_a_face_or_overlap_are_refused_naming_both() {
             assert_eq!((first.as_str(), second.as_str()), ("tail", "fin"))
         }
         other => panic!("{:?}", other.err()),
+    }
+}
+
+/// Strip theory's roll damping of the definition's wing at parameters `p`, up to its constant:
+/// $\int c\,a^2\,ds$ with $a$ each strip's moment arm about the roll axis through the centre of
+/// gravity for its own normal force ($a = y n_z - z n_y$), the rate's normal velocity being $p\,a$.
+fn strip_roll_damping(definition: &AircraftDefinition, p: &[f64]) -> f64 {
+    let cg = definition.centre_of_gravity(p).unwrap();
+    let wing = definition.surfaces[0].build(&definition.parameter_names(), p).unwrap();
+    let mut total = 0.0;
+    for half in wing.halves() {
+        for pair in half.sections.windows(2) {
+            let (a, b) = (&pair[0], &pair[1]);
+            let d = b.leading_edge - a.leading_edge;
+            let (width, n) = (d.y.hypot(d.z), Vector3::new(0.0, -d.z, d.y) / d.y.hypot(d.z));
+            let steps = 200;
+            for k in 0..steps {
+                let f = (f64::from(k) + 0.5) / f64::from(steps);
+                let r = a.leading_edge + d * f - cg;
+                let arm = r.y * n.z - r.z * n.y;
+                total += (a.chord + (b.chord - a.chord) * f) * arm * arm * width / f64::from(steps);
+            }
+        }
+    }
+    total
+}
+
+/// The folding-tip file (`examples/data/aircraft/folding_tip.json`, a fold about a streamwise
+/// hinge at 60 % of the half, 0 to 90°) through both solvers at every grid node: the roll damping
+/// falls with the fold as strip theory predicts (its ratio to the unfolded wing's within 0.05 of
+/// strip theory's 0.857, 0.545, 0.302 at 30°, 60°, 90°: the lattice gives 0.873, 0.578, 0.315),
+/// and the panel method's wing derivatives (C_Lα, Cl_p, C_Lq) lie within 10 % of the lattice's
+/// (the thickness effect: 5–9 %).
+#[test]
+fn a_folding_tip_loses_roll_damping_as_strip_theory_predicts() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/data/aircraft/folding_tip.json");
+    let definition = AircraftDefinition::from_json(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let grid = database::grid(&definition).unwrap();
+    let build =
+        |method| database::build(&definition, &grid, &DatabaseOptions::default().with_method(method), &|_, _| {});
+    let (lattice, panel) = (build(Method::VortexLattice).unwrap(), build(Method::Panel).unwrap());
+    let value = |tables: &morph_dynamics_core::table::CoefficientTables, load, variable, node: usize| {
+        tables.values(&Coefficient::of(load, variable)).unwrap()[node]
+    };
+    let nodes: Vec<Vec<f64>> = grid.node_states().iter().map(|s| s.values().to_vec()).collect();
+    let clp = |tables, node| value(tables, Load::Roll, Variable::RollRate, node);
+    let (flat, flat_strip) = (clp(&lattice, 0), strip_roll_damping(&definition, &nodes[0]));
+    let mut last = f64::INFINITY;
+    for (k, node) in nodes.iter().enumerate() {
+        let (ratio, strip) = (clp(&lattice, k) / flat, strip_roll_damping(&definition, node) / flat_strip);
+        assert!(
+            ratio < last && (ratio - strip).abs() < 0.05,
+            "fold {:.3}: Cl_p ratio {ratio}, strip theory {strip}",
+            node[0]
+        );
+        last = ratio;
+        for (load, variable) in
+            [(Load::Lift, Variable::Alpha), (Load::Roll, Variable::RollRate), (Load::Lift, Variable::PitchRate)]
+        {
+            let (v, p) = (value(&lattice, load, variable, k), value(&panel, load, variable, k));
+            assert!((p / v - 1.0).abs() < 0.10, "fold {:.3}: {load:?}/{variable:?}: lattice {v}, panel {p}", node[0]);
+        }
     }
 }
