@@ -38,20 +38,29 @@ use std::collections::BTreeMap;
 /// [`AircraftDefinition::warnings`] names it.
 pub const SUSPICIOUS_RATIO: f64 = 1e3;
 
-/// A quantity that is constant or linear in the morph parameters:
-/// $v = v_0 + \sum_k s_k p_k$. In a file, a number or `{"base": v0, "per": {"name": s}}`.
+/// A quantity of the morph parameters: a constant, or a base plus a slope per parameter plus a
+/// piecewise-linear table per parameter,
+/// $v = v_0 + \sum_k s_k p_k + \sum_j T_j(p_j)$. In a file, a number or
+/// `{"base": v0, "per": {"name": s}, "tables": {"name": [[p, t], ...]}}` (`per` and `tables`
+/// optional). A table interpolates linearly between its points (at least two, increasing in the
+/// parameter) and holds its end values beyond them: enough for a cosine, a telescoping stop, a
+/// camber that follows a flap schedule.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(untagged))]
 pub enum Value {
     /// A constant.
     Fixed(f64),
-    /// A base value and a slope per named parameter.
+    /// A base value, a slope per named parameter and a table per named parameter.
     Linear {
-        /// The value with every parameter zero.
+        /// The value with every parameter zero (the tables' values added).
         base: f64,
         /// The change per unit of each named parameter.
+        #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "BTreeMap::is_empty"))]
         per: BTreeMap<String, f64>,
+        /// A piecewise-linear term per named parameter: `(parameter value, term)` points.
+        #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "BTreeMap::is_empty"))]
+        tables: BTreeMap<String, Vec<[f64; 2]>>,
     },
 }
 
@@ -67,10 +76,33 @@ impl From<f64> for Value {
     }
 }
 
+/// A piecewise-linear table's value at `x`, its end values held beyond its ends.
+fn interpolate(points: &[[f64; 2]], x: f64) -> f64 {
+    let (Some(first), Some(last)) = (points.first(), points.last()) else { return 0.0 };
+    if x <= first[0] {
+        return first[1];
+    }
+    if x >= last[0] {
+        return last[1];
+    }
+    let k = points.partition_point(|p| p[0] <= x).clamp(1, points.len() - 1);
+    let ([x0, y0], [x1, y1]) = (points[k - 1], points[k]);
+    y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+}
+
 impl Value {
     /// `base` plus the slopes `per` (parameter name, change per unit).
     pub fn linear(base: f64, per: &[(&str, f64)]) -> Self {
-        Value::Linear { base, per: per.iter().map(|(n, s)| (n.to_string(), *s)).collect() }
+        Value::Linear { base, per: per.iter().map(|(n, s)| (n.to_string(), *s)).collect(), tables: BTreeMap::new() }
+    }
+
+    /// `base` plus a piecewise-linear table of one parameter (`(parameter value, term)` points).
+    pub fn table(base: f64, parameter: &str, points: &[[f64; 2]]) -> Self {
+        Value::Linear {
+            base,
+            per: BTreeMap::new(),
+            tables: std::iter::once((parameter.to_string(), points.to_vec())).collect(),
+        }
     }
 
     /// The value at the parameter values `p` (in the order of `names`); unknown names are the
@@ -78,16 +110,15 @@ impl Value {
     pub fn at(&self, names: &[String], p: &[f64]) -> f64 {
         match self {
             Value::Fixed(v) => *v,
-            Value::Linear { base, per } => {
-                base + per
-                    .iter()
-                    .filter_map(|(n, s)| names.iter().position(|m| m == n).and_then(|k| p.get(k)).map(|v| s * v))
-                    .sum::<f64>()
+            Value::Linear { base, per, tables } => {
+                let of = |n: &String| names.iter().position(|m| m == n).and_then(|k| p.get(k)).copied();
+                base + per.iter().filter_map(|(n, s)| of(n).map(|v| s * v)).sum::<f64>()
+                    + tables.iter().filter_map(|(n, t)| of(n).map(|v| interpolate(t, v))).sum::<f64>()
             }
         }
     }
 
-    /// The parameters it depends on, with their slopes.
+    /// The parameters it depends on linearly, with their slopes.
     pub fn slopes(&self) -> impl Iterator<Item = (&str, f64)> {
         let per = match self {
             Value::Fixed(_) => None,
@@ -96,31 +127,55 @@ impl Value {
         per.into_iter().flatten().map(|(n, s)| (n.as_str(), *s))
     }
 
-    /// The same value with its slope on parameter `from` (if any) on parameter `to` instead.
+    /// Whether it has a table (is not linear in the parameters).
+    pub fn has_tables(&self) -> bool {
+        matches!(self, Value::Linear { tables, .. } if !tables.is_empty())
+    }
+
+    /// The same value with its slope and table on parameter `from` (if any) on parameter `to`
+    /// instead.
     pub fn moved_to(&self, from: &str, to: &str) -> Self {
         let mut v = self.clone();
-        if let Value::Linear { per, .. } = &mut v {
+        if let Value::Linear { per, tables, .. } = &mut v {
             if let Some(slope) = per.remove(from) {
                 *per.entry(to.to_string()).or_insert(0.0) += slope;
+            }
+            if let Some(table) = tables.remove(from) {
+                tables.insert(to.to_string(), table);
             }
         }
         v
     }
 
     fn check(&self, field: &str, names: &[String]) -> Result<()> {
-        let (base, per) = match self {
-            Value::Fixed(v) => (*v, None),
-            Value::Linear { base, per } => (*base, Some(per)),
+        let (base, per, tables) = match self {
+            Value::Fixed(v) => (*v, None, None),
+            Value::Linear { base, per, tables } => (*base, Some(per), Some(tables)),
         };
         if !base.is_finite() {
             return Err(invalid(field, "is not a finite number"));
         }
-        for (name, slope) in per.into_iter().flatten() {
-            if !names.contains(name) {
-                return Err(invalid(&format!("{field}.per.{name}"), "names no morph parameter"));
+        let known = |name: &String, what: &str| {
+            if names.contains(name) {
+                Ok(())
+            } else {
+                Err(invalid(&format!("{field}.{what}.{name}"), "names no morph parameter"))
             }
+        };
+        for (name, slope) in per.into_iter().flatten() {
+            known(name, "per")?;
             if !slope.is_finite() {
                 return Err(invalid(&format!("{field}.per.{name}"), "is not a finite number"));
+            }
+        }
+        for (name, points) in tables.into_iter().flatten() {
+            known(name, "tables")?;
+            let increasing = points.windows(2).all(|w| w[1][0] > w[0][0]);
+            if points.len() < 2 || !increasing || points.iter().flatten().any(|v| !v.is_finite()) {
+                return Err(invalid(
+                    &format!("{field}.tables.{name}"),
+                    "needs two or more finite [parameter, value] points in increasing parameter",
+                ));
             }
         }
         Ok(())
@@ -823,6 +878,12 @@ impl AircraftDefinition {
             for (k, v) in m.position.iter().enumerate() {
                 v.check(&format!("{field}.position[{k}]"), names)?;
             }
+            // The flight model moves a part with its parameter's schedule, linearly.
+            let tabled =
+                m.position.iter().any(Value::has_tables) || m.pivot.as_ref().is_some_and(|p| p.angle.has_tables());
+            if tabled {
+                return Err(invalid(&field, "a mass moves linearly with one parameter: tables are for shapes"));
+            }
             let moving: std::collections::BTreeSet<&str> =
                 m.position.iter().flat_map(|v| v.slopes().map(|(n, _)| n)).collect();
             if moving.len() > 1 {
@@ -1084,6 +1145,51 @@ mod tests {
         assert!(
             matches!(v.check("v", &names(&["a"])), Err(GeometryError::Definition { field, .. }) if field == "v.per.c")
         );
+    }
+
+    /// A table interpolates between its points and holds its ends; tables add to the linear
+    /// part; a table out of order, or on an unknown parameter, is refused naming it.
+    #[test]
+    fn tables_interpolate_hold_their_ends_and_add() {
+        let n = names(&["fold", "span"]);
+        let cosine: Vec<[f64; 2]> =
+            (0..=16).map(|k| f64::from(k) * std::f64::consts::FRAC_PI_2 / 16.0).map(|x| [x, x.cos()]).collect();
+        let mut v = Value::table(0.5, "fold", &cosine);
+        if let Value::Linear { per, .. } = &mut v {
+            per.insert("span".into(), 0.2);
+        }
+        v.check("v", &n).unwrap();
+        // Linear interpolation of the cosine on 16 intervals: within h²/8 = 1.2e-3.
+        for x in [0.0, 0.3, 0.77, 1.2, 1.5] {
+            assert!((v.at(&n, &[x, 1.0]) - (0.7 + f64::cos(x))).abs() < 1.2e-3, "{x}");
+        }
+        assert!((v.at(&n, &[cosine[3][0], 0.0]) - (0.5 + cosine[3][1])).abs() < 1e-15);
+        assert!((v.at(&n, &[-1.0, 0.0]) - 1.5).abs() < 1e-15 && (v.at(&n, &[3.0, 0.0]) - 0.5).abs() < 1e-12);
+        let backwards = Value::table(0.0, "fold", &[[1.0, 0.0], [0.0, 1.0]]);
+        assert!(
+            matches!(backwards.check("v", &n), Err(GeometryError::Definition { field, .. }) if field == "v.tables.fold")
+        );
+        let unknown = Value::table(0.0, "twist", &[[0.0, 0.0], [1.0, 1.0]]);
+        assert!(
+            matches!(unknown.check("v", &n), Err(GeometryError::Definition { field, .. }) if field == "v.tables.twist")
+        );
+        assert!(!Value::linear(1.0, &[("fold", 1.0)]).has_tables() && v.has_tables());
+        // A mass slides linearly: a table on its position is refused naming it.
+        let mut def = AircraftDefinition::thesis_mav();
+        let name = def.parameters[0].name.clone();
+        def.mass[0].position[0] = Value::table(0.1, &name, &[[0.0, 0.0], [1.0, 0.1]]);
+        assert!(matches!(def.validate(), Err(GeometryError::Definition { field, .. }) if field == "mass[0]"));
+    }
+
+    /// A file's value with a table reads back as written.
+    #[cfg(feature = "serde")]
+    #[test]
+    fn a_table_reads_from_a_file() {
+        let v: Value = serde_json::from_str(r#"{"base": 1.0, "tables": {"fold": [[0, 0], [1, -0.5]]}}"#).unwrap();
+        assert_eq!(v, Value::table(1.0, "fold", &[[0.0, 0.0], [1.0, -0.5]]));
+        let plain: Value = serde_json::from_str(r#"{"base": 1.0, "per": {"fold": 2}}"#).unwrap();
+        assert_eq!(plain, Value::linear(1.0, &[("fold", 2.0)]));
+        assert_eq!(serde_json::from_str::<Value>(&serde_json::to_string(&v).unwrap()).unwrap(), v);
     }
 
     #[test]
