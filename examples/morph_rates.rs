@@ -83,7 +83,7 @@ fn main() -> Result<()> {
     let file = builtin::definition();
     let grid = database::grid(&file)?;
     let tables = database::build(&file, &grid, &DatabaseOptions::default(), &|_, _| ())?;
-    let table = TableAero::new(tables, definition::default_reference(&file)?, &definition::constants(&file)?)?;
+    let table = TableAero::from_definition(&file, tables)?;
     let target =
         TrimTarget { airspeed: file.cruise.speed, altitude: file.cruise.altitude, flight_path_angle: 0.0, time: 0.0 };
     let full_sweep = FULL_SWEEP_DEG.to_radians();

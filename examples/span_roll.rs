@@ -247,7 +247,7 @@ fn six_dof(out: &std::path::Path, mav: &Mav, duration: f64, claims: &mut Claims)
     let grid = Grid::new(axes.collect::<std::result::Result<_, _>>()?)?;
     let tables = database::build(&file, &grid, &DatabaseOptions::default(), &|_, _| {})?;
     let baseline = MorphState::from([0.0, 0.0, 0.0]);
-    let aero = TableAero::new(tables, definition::default_reference(&file)?, &definition::constants(&file)?)?;
+    let aero = TableAero::from_definition(&file, tables)?;
     let right = Schedule::ramp(0.0, 1.0, 0.0, duration)?;
     let morphing_aircraft =
         definition::aircraft(&file, Morphing::from([Schedule::STILL, right, Schedule::STILL]), aero.clone())?;

@@ -15,7 +15,11 @@
 //!   t = 5 s and t = 15 s (smooth-step), flown open loop for 40 s.
 //!
 //! The file's schema is in `docs/aircraft-file.md`. Exit code 2 with a message on stderr for a bad
-//! file or a shape that cannot trim.
+//! file or a shape that cannot trim. Where the solver fails at some nodes (the panel method
+//! refusing a wake through a surface, a derivative outside its physical bounds), the nodes it did
+//! solve are written to `database_partial.csv` (`<parameters>,<coefficients>`, a row a node), each
+//! failure is named, and nothing further is computed; where the flight fails, the files before it
+//! stay written and the message says so.
 
 #[path = "common/mod.rs"]
 mod common;
@@ -90,7 +94,19 @@ fn run() -> Result<()> {
     let bar = progress_bar(grid.node_count() as u64, "database");
     let options = DatabaseOptions::default().with_method(args.method);
     let started = Instant::now();
-    let tables = database::build(&def, &grid, &options, &|_, _| bar.inc(1))?;
+    let tables = match database::build(&def, &grid, &options, &|_, _| bar.inc(1)) {
+        Ok(tables) => tables,
+        Err(e) => {
+            bar.finish_and_clear();
+            let (solved, failed) = partial_database(&def, &grid, &options, &out)?;
+            return Err(format!(
+                "{e}\n{solved} of {} nodes solved and written to {} ({failed} failed); nothing further is computed",
+                grid.node_count(),
+                out.join("database_partial.csv").display()
+            )
+            .into());
+        }
+    };
     bar.finish_and_clear();
     let solver = match args.method {
         Method::VortexLattice => "vortex lattice",
@@ -181,7 +197,12 @@ fn run() -> Result<()> {
     let start = trim(&aircraft, &target(0.0), &TrimBounds::default())
         .map_err(|e| format!("the default shape does not trim at cruise: {e}"))?;
     let scenario = Scenario { duration: 40.0, ..Scenario::default() };
-    let history = fly(&aircraft, &start.state, &|_, _| Ok(start.controls), &scenario, &names)?;
+    let history = fly(&aircraft, &start.state, &|_, _| Ok(start.controls), &scenario, &names).map_err(|e| {
+        format!(
+            "the default morph's flight stopped: {e} (database.csv, trims.csv and modes.csv are written in {})",
+            out.display()
+        )
+    })?;
     history.write_csv(&out.join("flight.csv"))?;
     plot_flight(&out, &def, &history)?;
     let h = history.channel("h_m").unwrap_or_default();
@@ -190,6 +211,39 @@ fn run() -> Result<()> {
     println!("default morph flown open loop for 40 s: altitude within {lowest:+.1} m and {highest:+.1} m of cruise");
     println!("wrote {} in {:.1} s", out.display(), clock.elapsed().as_secs_f64());
     Ok(())
+}
+
+/// Every node solved on its own after a database failed: the solved ones written to
+/// `database_partial.csv` (`<parameters>,<coefficients>`, one row a node), each failure named on
+/// stderr. Returns how many were solved and how many failed.
+fn partial_database(
+    def: &AircraftDefinition,
+    grid: &morph_dynamics::dynamics::table::Grid,
+    options: &DatabaseOptions,
+    out: &Path,
+) -> Result<(usize, usize)> {
+    use rayon::prelude::*;
+    let states = grid.node_states();
+    let rows: Vec<_> = states.par_iter().map(|s| database::coefficients(def, s.values(), options)).collect();
+    let named = morph_dynamics::dynamics::table::CoefficientTables::new(grid.clone()).with_controls(def.controls())?;
+    let keys: Vec<String> = database::keys(def).iter().map(|k| named.name(k)).collect();
+    let mut csv = format!("{},{}\n", def.parameter_names().join(","), keys.join(","));
+    let mut failed = 0;
+    for (state, row) in states.iter().zip(&rows) {
+        let node: Vec<String> = state.values().iter().map(|v| format!("{v:.6}")).collect();
+        match row {
+            Ok(values) => {
+                let values: Vec<String> = values.iter().map(|v| format!("{v:.9e}")).collect();
+                let _ = writeln!(csv, "{},{}", node.join(","), values.join(","));
+            }
+            Err(e) => {
+                failed += 1;
+                eprintln!("study: node {}: {e}", node.join(", "));
+            }
+        }
+    }
+    std::fs::write(out.join("database_partial.csv"), csv)?;
+    Ok((rows.len() - failed, failed))
 }
 
 /// Reference area, chord and span of the tables at a shape.

@@ -20,10 +20,22 @@ pub const STATES: [&str; 8] = ["u", "v", "w", "p", "q", "r", "phi", "theta"];
 pub struct LevelFlight {
     /// The trim.
     pub trim: Trim,
-    /// The linear model on [`STATES`], input the elevator.
+    /// The linear model on [`STATES`], inputs every control ([`crate::six_dof::INPUTS`]:
+    /// elevator, throttle, aileron, rudder).
     pub state_space: StateSpace,
     /// Every mode, named by where its eigenvector lives, each complex pair once.
     pub modes: Vec<Mode>,
+}
+
+impl std::fmt::Display for LevelFlight {
+    /// The trim on one line, then each mode on its own.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.trim)?;
+        for mode in &self.modes {
+            write!(f, "\n  {mode}")?;
+        }
+        Ok(())
+    }
 }
 
 /// Trims `aircraft` at `target` within `bounds` (an asymmetric aircraft with every control and the
@@ -41,7 +53,8 @@ pub fn level_flight<A: AeroModel>(
     Ok(LevelFlight { trim, state_space, modes })
 }
 
-/// The linear model on [`STATES`] (input the elevator) and every mode, named, about any state and
+/// The linear model on [`STATES`] (inputs every control, [`crate::six_dof::INPUTS`]) and every
+/// mode, named, about any state and
 /// controls, trimmed or not: AVL's `MODE` linearises about a run case as it stands (its lift need
 /// not carry the weight, its pitch angle is the case's elevation), and this reproduces it.
 /// `added_mass` as in [`level_flight`].
@@ -53,7 +66,7 @@ pub fn modes_about<A: AeroModel>(
     added_mass: Option<&Matrix6<f64>>,
 ) -> Result<(StateSpace, Vec<Mode>)> {
     let full = linearize_six_dof(aircraft, state, controls, time, Positions::Dropped, Scheme::Central)?;
-    let mut state_space = full.select(&STATES, &["elevator"])?;
+    let mut state_space = full.select(&STATES, &crate::six_dof::INPUTS)?;
     if let Some(added) = added_mass {
         let m = aircraft.body.mass_state(time);
         let cg = m.cg();

@@ -24,6 +24,7 @@ pub use nalgebra;
 pub use nalgebra::Complex;
 
 pub mod error;
+pub mod feedback;
 pub mod frozen;
 pub mod lateral_hold;
 pub mod level;

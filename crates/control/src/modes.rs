@@ -68,6 +68,31 @@ pub struct Mode {
     pub kind: ModeKind,
 }
 
+impl std::fmt::Display for Mode {
+    /// `short_period: -16.720 ± 15.046i /s (wn 22.49 rad/s, zeta 0.743)` for a pair,
+    /// `roll: -18.228 /s (half in 0.038 s)` for a real root (`doubles in` where it grows).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let name = self.kind.name();
+        let (re, im) = (self.eigenvalue.re, self.eigenvalue.im);
+        if im != 0.0 {
+            write!(
+                f,
+                "{name}: {re:.3} ± {:.3}i /s (wn {:.2} rad/s, zeta {:.3})",
+                im.abs(),
+                self.natural_frequency,
+                self.damping_ratio
+            )
+        } else {
+            write!(f, "{name}: {re:.3} /s")?;
+            match self.time_to_half_or_double {
+                Some(t) if self.unstable => write!(f, " (doubles in {t:.3} s)"),
+                Some(t) => write!(f, " (half in {t:.3} s)"),
+                None => Ok(()),
+            }
+        }
+    }
+}
+
 /// Every mode of `a`, unnamed (real, oscillatory or neutral), sorted by natural frequency
 /// (descending); each complex pair once, with its positive-imaginary member. A matrix that is not
 /// square, or holds a non-finite entry (on which the eigenvalue iteration would never converge),
@@ -246,6 +271,18 @@ mod tests {
             4,
             &[-45.72 / u0, 0.0, -1.0, g / u0, -15.97, -8.4, 2.19, 0.0, 4.549, -0.349, -0.76, 0.0, 0.0, 1.0, 0.0, 0.0],
         )
+    }
+
+    /// A mode prints its name, eigenvalue and characteristics.
+    #[test]
+    fn modes_print_their_name_and_eigenvalue() {
+        let m = lateral_modes(&lateral()).unwrap();
+        let text: Vec<String> = m.iter().map(|x| x.to_string()).collect();
+        assert!(text.iter().any(|t| t.starts_with("roll: -8.433 /s (half in 0.082 s)")), "{text:?}");
+        assert!(
+            text.iter().any(|t| t.starts_with("dutch_roll: -0.489 ± 2.346i /s (wn 2.40 rad/s, zeta 0.204)")),
+            "{text:?}"
+        );
     }
 
     #[test]

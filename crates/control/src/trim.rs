@@ -59,6 +59,25 @@ pub struct Trim {
     pub iterations: usize,
 }
 
+impl std::fmt::Display for Trim {
+    /// `alpha 2.71 deg, theta 2.71 deg, elevator -2.59 deg, throttle 0.412, aileron 0.00 deg,
+    /// rudder 0.00 deg, airspeed 18.00 m/s`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (c, deg) = (&self.controls, 180.0 / std::f64::consts::PI);
+        write!(
+            f,
+            "alpha {:.2} deg, theta {:.2} deg, elevator {:.2} deg, throttle {:.3}, aileron {:.2} deg, rudder {:.2} deg, airspeed {:.2} m/s",
+            self.alpha * deg,
+            self.theta * deg,
+            c.elevator * deg,
+            c.throttle,
+            c.aileron * deg,
+            c.rudder * deg,
+            self.state.fixed_rows::<3>(0).norm()
+        )
+    }
+}
+
 fn state_of(target: &TrimTarget, alpha: f64) -> State {
     let mut x = State::zeros();
     x[0] = target.airspeed * alpha.cos();

@@ -241,6 +241,18 @@ const REFERENCES: [Coefficient; 3] =
     [Coefficient::ReferenceArea, Coefficient::ReferenceChord, Coefficient::ReferenceSpan];
 
 impl TableAero {
+    /// Table aerodynamics of an aircraft definition's database: its default shape's reference
+    /// quantities ([`crate::definition::default_reference`]) and its constants
+    /// ([`crate::definition::constants`]: the profile drag, the file's coefficients) where the
+    /// tables give none.
+    pub fn from_definition(
+        definition: &morph_geometry::definition::AircraftDefinition,
+        tables: CoefficientTables,
+    ) -> Result<Self> {
+        use crate::definition::{constants, default_reference};
+        Self::new(tables, default_reference(definition)?, &constants(definition)?)
+    }
+
     /// Table aerodynamics from `tables`, with the constant `reference` (area, chord, span) and the
     /// `constants` (their controls by [`CHANNELS`] index) used where no table gives them.
     pub fn new(tables: CoefficientTables, reference: [f64; 3], constants: &[(Coefficient, f64)]) -> Result<Self> {

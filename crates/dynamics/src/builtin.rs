@@ -97,7 +97,7 @@ pub fn aero_of(tables: CoefficientTables) -> Result<TableAero> {
 }
 
 fn table_aero(file: &AircraftDefinition, tables: CoefficientTables) -> Result<TableAero> {
-    TableAero::new(tables, definition::default_reference(file)?, &definition::constants(file)?)
+    TableAero::from_definition(file, tables)
 }
 
 /// The SURFACES table aerodynamics ([`surfaces_tables`], [`aero_of`]).

@@ -179,6 +179,16 @@ pub fn aircraft<A: AeroModel>(definition: &AircraftDefinition, morphing: Morphin
     })
 }
 
+/// The aircraft held at one shape: the parameters given by name at their values, the others at
+/// their defaults (no morphing in flight).
+pub fn aircraft_at<A: AeroModel>(
+    definition: &AircraftDefinition,
+    values: &[(&str, f64)],
+    aero: A,
+) -> Result<Aircraft<A>> {
+    aircraft(definition, Morphing::fixed(morph_state(definition, values)?)?, aero)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -140,9 +140,7 @@ fn in_the_loop(c: &mut Criterion) {
     }
     let tables =
         database::build(&file, &database::grid(&file).unwrap(), &DatabaseOptions::default(), &|_, _| ()).unwrap();
-    let table =
-        TableAero::new(tables, definition::default_reference(&file).unwrap(), &definition::constants(&file).unwrap())
-            .unwrap();
+    let table = TableAero::from_definition(&file, tables).unwrap();
     let aircraft = definition::aircraft(&file, morphing, table).unwrap();
     group.bench_function("tables_reference", |b| b.iter(|| fly(&aircraft, &x0, &law, &scenario, &names).unwrap()));
     group.finish();
