@@ -177,3 +177,85 @@ fn a_folding_tip_loses_roll_damping_as_strip_theory_predicts() {
         }
     }
 }
+
+/// A rectangular wing of span 4 and unit chord, 12 % thick, folded about a streamwise hinge at
+/// `at` of each half by `angle`, with `dihedral` (projected-span) on the whole half, as an aircraft
+/// file builds it, for the lattice (`chordwise` × `spanwise` per half) or the panel method
+/// (three times that chordwise, twice spanwise).
+fn folded(at: f64, angle: f64, dihedral: f64, chordwise: usize, spanwise: usize) -> (f64, f64, f64, f64) {
+    use morph_geometry::definition::{FoldDefinition, SurfaceDefinition, Value};
+    use morph_geometry::{Lattice, MorphParameters};
+    let mut surface =
+        SurfaceDefinition::wing("wing", MorphParameters { dihedral, ..MorphParameters::rectangular(4.0, 1.0, 0.12) });
+    surface.fold = Some(FoldDefinition { at, hinge: None, angle: Value::Fixed(angle) });
+    let wing = surface.build(&[], &[]).unwrap();
+    let reference = Reference { area: 4.0, chord: 1.0, span: 4.0, point: Vector3::new(0.25, 0.0, 0.0) };
+    let flow = FlowCondition::new(1.0, 0.05);
+    let lattice = morph_panel::VortexLattice::new(
+        Lattice::new(&[SurfaceDefinition::panelled(wing.clone(), chordwise, spanwise)]).unwrap(),
+        reference,
+        morph_panel::VlmOptions::default(),
+    )
+    .unwrap();
+    let (_, l) = lattice.derivatives(&flow).unwrap();
+    let mesh = SurfaceMesh::closed(&[SurfaceDefinition::panelled(wing, 3 * chordwise, 2 * spanwise)], 80.0).unwrap();
+    let (_, p) = PanelMethod::new(mesh, reference, PanelOptions::default()).unwrap().derivatives(&flow).unwrap();
+    (l.alpha.lift, p.alpha.lift, l.roll_rate.roll, p.roll_rate.roll)
+}
+
+/// Folding the outer 40 % of each half every degree from 0 to 60°: the panel method's C_Lα and
+/// Cl_p are smooth in the angle (second difference within 0.5 % of the value) and above the
+/// lattice's by the thickness effect: C_Lα by 8–10 % (within 12 %), Cl_p by 9 % flat rising to
+/// 16 % at 40–50° of fold (within 18 %).
+#[test]
+fn a_fold_is_smooth_every_degree_and_near_the_lattice() {
+    let sweep: Vec<_> = (0..=60).map(|d| folded(0.6, f64::from(d).to_radians(), 0.0, 6, 12)).collect();
+    for (k, w) in sweep.windows(3).enumerate() {
+        for (name, pick) in [("C_Lα", 1), ("Cl_p", 3)] {
+            let v = |x: &(f64, f64, f64, f64)| [x.0, x.1, x.2, x.3][pick];
+            let curvature = (v(&w[0]) - 2.0 * v(&w[1]) + v(&w[2])).abs() / v(&w[1]).abs();
+            assert!(curvature < 5e-3, "fold {}°: {name} second difference {curvature}", k + 1);
+        }
+    }
+    for (d, (cl, cp, rl, rp)) in sweep.iter().enumerate() {
+        assert!((1.0..1.12).contains(&(cp / cl)) && (1.0..1.18).contains(&(rp / rl)), "fold {d}°: {cl} {cp} {rl} {rp}");
+    }
+}
+
+/// A gull wing (each half raised 15° and its outer 60 % folded back down to level) converges to
+/// the lattice within the thickness effect: the panel method's C_Lα and Cl_p over the lattice's
+/// fall as both meshes double (1.13 to 1.06 and 1.14 to 1.05), to within 8 %; and a tip folded to 90° is a winglet:
+/// the wing lifts like its inner part with an end plate (C_Lα between that of the inner 60 % alone
+/// and 1.3 times it), not like the whole span.
+#[test]
+fn a_gull_wing_converges_to_the_lattice_and_a_folded_tip_is_a_winglet() {
+    let gull = |n: usize| folded(0.4, -15f64.to_radians(), 15f64.to_radians(), 4 * n, 8 * n);
+    let (coarse, fine) = (gull(1), gull(2));
+    // Measured: 1.132 and 1.136 on the coarse meshes, 1.065 and 1.052 on the fine.
+    assert!(coarse.1 / coarse.0 > fine.1 / fine.0 && coarse.3 / coarse.2 > fine.3 / fine.2);
+    for ratio in [fine.1 / fine.0, fine.3 / fine.2] {
+        assert!((1.0..1.08).contains(&ratio), "panel over lattice {ratio}");
+    }
+    let winglet = folded(0.6, std::f64::consts::FRAC_PI_2, 0.0, 4, 8).1;
+    let whole = folded(0.6, 0.0, 0.0, 4, 8).1;
+    // The inner 60 % alone: a wing of span 2.4 on the same reference area.
+    let inner = {
+        use morph_geometry::definition::SurfaceDefinition;
+        use morph_geometry::MorphParameters;
+        let wing =
+            SurfaceDefinition::wing("wing", MorphParameters::rectangular(2.4, 1.0, 0.12)).build(&[], &[]).unwrap();
+        let mesh = SurfaceMesh::closed(&[SurfaceDefinition::panelled(wing, 12, 10)], 80.0).unwrap();
+        let reference = Reference { area: 4.0, chord: 1.0, span: 4.0, point: Vector3::new(0.25, 0.0, 0.0) };
+        PanelMethod::new(mesh, reference, PanelOptions::default())
+            .unwrap()
+            .derivatives(&FlowCondition::new(1.0, 0.05))
+            .unwrap()
+            .1
+            .alpha
+            .lift
+    };
+    assert!(
+        winglet > inner && winglet < 1.3 * inner && winglet < 0.9 * whole,
+        "winglet {winglet}, inner {inner}, whole {whole}"
+    );
+}
