@@ -303,6 +303,31 @@ pub struct SurfaceDefinition {
     /// is the projected-span dihedral of the whole half and stays as it is.
     #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
     pub fold: Option<FoldDefinition>,
+    /// Cranks: span stations where the planform breaks, each with its chord and the sweep and
+    /// dihedral of the panel outboard of it, so that one surface is several straight-tapered
+    /// panels (a cranked or gull wing, a planform with a chord break). `shape`'s sweep and
+    /// dihedral are then the inboard panel's, its root and tip chords the ends'.
+    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Vec::is_empty"))]
+    pub cranks: Vec<CrankDefinition>,
+}
+
+/// A break in a surface's planform ([`SurfaceDefinition::cranks`]).
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct CrankDefinition {
+    /// The station, a fraction of the half's projected span (`0 < at < 1`, increasing along the
+    /// list).
+    pub at: f64,
+    /// The chord there, m.
+    pub chord: Value,
+    /// Quarter-chord sweep of the panel outboard, rad (default: the panel inboard's).
+    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
+    pub sweep: Option<Value>,
+    /// Projected-span dihedral of the panel outboard, rad (default: the panel inboard's; ignored
+    /// for a fin).
+    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
+    pub dihedral: Option<Value>,
 }
 
 /// A hinge that turns the outer part of a surface's half ([`SurfaceDefinition::fold`]).
@@ -438,6 +463,7 @@ impl SurfaceDefinition {
             left: None,
             polar: None,
             fold: None,
+            cranks: Vec::new(),
         }
     }
 
@@ -517,7 +543,8 @@ impl SurfaceDefinition {
             let le = if self.vertical { Vector3::new(le.x, 0.0, le.y) } else { le };
             le + origin
         };
-        let mut cuts: Vec<f64> = vec![0.0, 1.0];
+        let stations = self.planform(&planform, [root, tip], names, p)?;
+        let mut cuts: Vec<f64> = stations.iter().map(|s| s.0).collect();
         for c in &self.controls {
             cuts.extend([c.from, c.to]);
         }
@@ -532,9 +559,15 @@ impl SurfaceDefinition {
             })?),
         };
         let mut sections = Vec::with_capacity(cuts.len());
+        // Leading edge and chord along the panel holding a station; twist linear over the half.
+        let along = |eta: f64| {
+            let k = stations.partition_point(|s| s.0 <= eta).clamp(1, stations.len() - 1);
+            let ((e0, le0, c0), (e1, le1, c1)) = (stations[k - 1], stations[k]);
+            let f = (eta - e0) / (e1 - e0);
+            (le0 + (le1 - le0) * f, c0 + (c1 - c0) * f)
+        };
         for &eta in &cuts {
-            let le = root.leading_edge + (tip.leading_edge - root.leading_edge) * eta;
-            let chord = root.chord + (tip.chord - root.chord) * eta;
+            let (le, chord) = along(eta);
             let twist = root.twist + (tip.twist - root.twist) * eta;
             let mut section = Section { polar, ..Section::new(place(le), chord, twist, airfoil.clone())? };
             for c in self.controls.iter().filter(|c| c.from - 1e-12 <= eta && eta <= c.to + 1e-12) {
@@ -549,10 +582,9 @@ impl SurfaceDefinition {
             sections.push(section);
         }
         if let Some(fold) = &self.fold {
-            let le = |eta: f64| place(root.leading_edge + (tip.leading_edge - root.leading_edge) * eta);
             let (point, axis) = match fold.hinge {
                 Some([a, b]) => (Vector3::from(a), Vector3::from(b) - Vector3::from(a)),
-                None => (le(fold.at), Vector3::x()),
+                None => (place(along(fold.at).0), Vector3::x()),
             };
             let turn =
                 nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), fold.angle.at(names, p));
@@ -563,6 +595,44 @@ impl SurfaceDefinition {
             }
         }
         Ok(sections)
+    }
+}
+
+impl SurfaceDefinition {
+    /// The right half's planform stations `(span fraction, leading edge, chord)` before it is
+    /// placed: the root and tip of the straight-tapered `planform`, with the cranks between. Each
+    /// panel's quarter-chord line runs at its sweep and dihedral over its share of the projected
+    /// span.
+    fn planform(
+        &self,
+        planform: &MorphParameters,
+        [root, tip]: [&Section; 2],
+        names: &[String],
+        p: &[f64],
+    ) -> Result<Vec<(f64, Vector3<f64>, f64)>> {
+        let ends = |s: &Section, eta: f64| (eta, s.leading_edge, s.chord);
+        if self.cranks.is_empty() {
+            return Ok(vec![ends(root, 0.0), ends(tip, 1.0)]);
+        }
+        let semispan = 0.5 * planform.span;
+        let (mut sweep, mut dihedral) = (planform.sweep, planform.dihedral);
+        let mut quarter = root.leading_edge + Vector3::x() * (0.25 * root.chord);
+        let mut stations = vec![ends(root, 0.0)];
+        let breaks = self.cranks.iter().map(|c| (c.at, c.chord.at(names, p))).chain([(1.0, tip.chord)]);
+        for (k, (eta, chord)) in breaks.enumerate() {
+            let dy = (eta - stations[k].0) * semispan;
+            quarter += Vector3::new(dy * sweep.tan(), dy, dy * dihedral.tan());
+            let chord = crate::error::positive("crank chord", chord)?;
+            stations.push((eta, quarter - Vector3::x() * (0.25 * chord), chord));
+            if let Some(crank) = self.cranks.get(k) {
+                let value = |v: &Option<Value>, current: f64, name| {
+                    v.as_ref().map_or(Ok(current), |v| crate::error::angle_below_right(name, v.at(names, p)))
+                };
+                sweep = value(&crank.sweep, sweep, "crank sweep")?;
+                dihedral = if self.vertical { 0.0 } else { value(&crank.dihedral, dihedral, "crank dihedral")? };
+            }
+        }
+        Ok(stations)
     }
 }
 
@@ -821,6 +891,22 @@ impl AircraftDefinition {
                         ),
                     ));
                 }
+            }
+            for (k, crank) in s.cranks.iter().enumerate() {
+                let f = format!("{field}.cranks[{k}]");
+                crank.chord.check(&format!("{f}.chord"), names)?;
+                for (name, v) in [("sweep", &crank.sweep), ("dihedral", &crank.dihedral)] {
+                    if let Some(v) = v {
+                        v.check(&format!("{f}.{name}"), names)?;
+                    }
+                }
+                let previous = if k == 0 { 0.0 } else { s.cranks[k - 1].at };
+                if !(crank.at > previous && crank.at < 1.0) {
+                    return Err(invalid(&format!("{f}.at"), "needs 0 < at < 1, increasing along the cranks"));
+                }
+            }
+            if s.pivoting && !s.cranks.is_empty() {
+                return Err(invalid(&format!("{field}.cranks"), "a pivoting surface is one straight panel"));
             }
             if let Some(fold) = &s.fold {
                 let f = format!("{field}.fold");
@@ -1257,6 +1343,40 @@ mod tests {
         let w = fin.build(&[], &[]).unwrap();
         assert!(!w.is_mirrored());
         assert!((w.sections()[1].leading_edge.z - 0.3).abs() < 1e-12 && w.sections()[1].leading_edge.y.abs() < 1e-12);
+    }
+
+    /// A crank breaks the planform: the chord there, the outboard panel's sweep and dihedral
+    /// from it, each panel's quarter-chord line straight; the area is the two trapezoids'.
+    #[test]
+    fn a_crank_breaks_the_planform() {
+        let mut wing = SurfaceDefinition::wing(
+            "wing",
+            MorphParameters { tip_chord: 0.2, ..MorphParameters::rectangular(4.0, 0.6, 0.12) },
+        );
+        wing.cranks.push(CrankDefinition {
+            at: 0.5,
+            chord: Value::linear(0.4, &[("chord", 0.1)]),
+            sweep: Some(Value::Fixed(0.5)),
+            dihedral: Some(Value::Fixed(0.2)),
+        });
+        let names = vec!["chord".to_string()];
+        let w = wing.build(&names, &[0.0]).unwrap();
+        let [root, crank, tip] = w.sections() else { panic!("{} sections", w.sections().len()) };
+        assert!(
+            (crank.chord - 0.4).abs() < 1e-15 && (crank.leading_edge - Vector3::new(0.05, 1.0, 0.0)).norm() < 1e-12
+        );
+        let quarter = |s: &Section| s.leading_edge + Vector3::x() * (0.25 * s.chord);
+        let expected = quarter(crank) + Vector3::new(0.5f64.tan(), 1.0, 0.2f64.tan());
+        assert!((quarter(tip) - expected).norm() < 1e-12 && (quarter(root).x - 0.15).abs() < 1e-15);
+        assert!((w.area() - 2.0 * (0.5 * (0.6 + 0.4) * 1.0 + 0.5 * (0.4 + 0.2) * (1.0 / 0.2f64.cos()))).abs() < 1e-12);
+        assert!((wing.build(&names, &[1.0]).unwrap().sections()[1].chord - 0.5).abs() < 1e-15);
+        (wing.cranks[0].at, wing.cranks[0].chord) = (1.0, Value::Fixed(0.3));
+        let mut def = AircraftDefinition::thesis_mav();
+        def.surfaces[0].pivoting = false;
+        def.surfaces[0].cranks = wing.cranks.clone();
+        assert!(
+            matches!(def.validate(), Err(GeometryError::Definition { field, .. }) if field == "surfaces[0].cranks[0].at")
+        );
     }
 
     /// A fold turns the outer part about its hinge and keeps its length: at 90° about the default
