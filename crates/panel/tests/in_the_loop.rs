@@ -169,11 +169,12 @@ mod coupled {
         assert_eq!((rings, wake_rings), (256, 20 * 32));
     }
 
-    /// Sweeping back, the wing lifts less than the quasi-steady lattice of the same instant with
-    /// its surfaces' velocities: the wake's own share of the lag the morph-rate study finds (a few
-    /// thousandths of a second beside the surfaces' velocity's 0.035 s for the default aircraft).
+    /// Sweeping back, the wing lifts more than the quasi-steady lattice of the same instant with
+    /// its surfaces' velocities: the falling lift lags, the wake taking back part of the lead the
+    /// surfaces' own velocity gives (the morph-rate study: 0.007 s of the 0.035 s for the default
+    /// aircraft).
     #[test]
-    fn a_fast_sweep_back_lifts_less_than_quasi_steady() {
+    fn a_fast_sweep_back_lags_the_quasi_steady_lift() {
         let file = AircraftDefinition::thesis_mav();
         let morphing = Morphing::from([Schedule::ramp(0.0, 0.5, 0.2, 0.7).unwrap(), Schedule::constant(0.0).unwrap()]);
         let start = input(0.045, 0.0, 0.0, &morphing, 0.0);
@@ -183,8 +184,8 @@ mod coupled {
             model.loads(&input(0.045, 0.0, 0.0, &morphing, 0.04 * f64::from(k))).unwrap();
         }
         let (increment, ..) = model.increment();
-        assert!(increment.lift < -1e-4 && increment.lift > -1e-3, "{increment:?}");
-        assert!(model.loads(&mid).unwrap().force.z > model.quasi_steady().loads(&mid).unwrap().force.z);
+        assert!(increment.lift > 1e-4 && increment.lift < 3e-3, "{increment:?}");
+        assert!(model.loads(&mid).unwrap().force.z < model.quasi_steady().loads(&mid).unwrap().force.z);
     }
 
     #[test]

@@ -193,19 +193,33 @@ fn harmonic_lift_phase_approaches_theodorsen_as_the_aspect_ratio_grows() {
             let theory = if plunge { theodorsen_lift(k, 0.0, 1.0, 0.25) } else { theodorsen_lift(k, 1.0, 0.0, 0.25) };
             let phase_error = |ar| (harmonic_lift(ar, k, plunge, 4, 32) / theory).arg().abs();
             let (e5, e20, e50) = (phase_error(5.0), phase_error(20.0), phase_error(50.0));
-            // Regression bound on AR 50's phase error (recorded: 10.7°, 12.6° for pitch, 10.7°,
-            // 12.5° for plunge at k = 0.1, 0.5).
-            assert!(e50 < if k < 0.3 { 0.19 } else { 0.225 }, "plunge {plunge} k {k}: {e50}");
+            // Regression bound on AR 50's phase error (recorded: 2.9°, 4.9° for pitch, 2.9°, 4.8°
+            // for plunge at k = 0.1, 0.5; 10.7° and 12.6° before the newest shed row moved a
+            // quarter step).
+            let bound = if k < 0.3 { 3.5f64 } else { 5.5 }.to_radians();
+            assert!(e50 < bound, "plunge {plunge} k {k}: {e50}");
             assert!(e20 < e5 && e50 < e20, "plunge {plunge} k {k}: {e5} {e20} {e50}");
         }
     }
 }
 
+/// At k = 0.1 and AR 50, with 8 chordwise panels and 64 steps a period (wake rows half a chord
+/// long), pitch and plunge give Theodorsen's lift within 1 % in amplitude and 3° in phase
+/// (measured: −0.26 % and +2.0° for both). With every shed row a whole step downstream the lift
+/// led by 8.5° and was 4 % too large: this would have caught it.
+#[test]
+fn low_frequency_lift_is_theodorsens() {
+    for plunge in [false, true] {
+        let theory = if plunge { theodorsen_lift(0.1, 0.0, 1.0, 0.25) } else { theodorsen_lift(0.1, 1.0, 0.0, 0.25) };
+        let c = harmonic_lift(50.0, 0.1, plunge, 8, 64) / theory;
+        assert!((c.norm() - 1.0).abs() < 0.01 && c.arg().abs() < 3f64.to_radians(), "plunge {plunge}: {c}");
+    }
+}
+
 #[test]
 fn harmonic_lift_converges_towards_theodorsen_with_the_chordwise_panels() {
-    // At k = 0.5 the apparent mass is a large share of the lift and the ring lattice converges
-    // slowly (as the square root of the panel size, as the two-dimensional lattice does): the
-    // amplitude and phase errors fall from 4 to 8 to 16 panels on the chord.
+    // At k = 0.5 the apparent mass is a large share of the lift: the amplitude and phase errors
+    // fall from 4 to 8 to 16 panels on the chord.
     let theory = theodorsen_lift(0.5, 1.0, 0.0, 0.25);
     let errors: Vec<(f64, f64)> = [4, 8, 16]
         .iter()
@@ -215,9 +229,11 @@ fn harmonic_lift_converges_towards_theodorsen_with_the_chordwise_panels() {
         })
         .collect();
     assert!(errors.windows(2).all(|p| p[1].0 < p[0].0 && p[1].1 < p[0].1), "{errors:?}");
-    // Regression bounds at each resolution (recorded from this code: 36 %, 32 %, 30 % in amplitude
-    // and 12.6°, 10.5°, 9.5° in phase; docs/validation.md states the excess).
-    let bounds = [(0.37, 0.23), (0.33, 0.19), (0.31, 0.17)];
+    // Regression bounds at each resolution (recorded from this code: 19 %, 12.6 %, 8.0 % in
+    // amplitude and 4.9°, 2.2°, 0.4° in phase; 36 %, 32 %, 30 % and 12.6°, 10.5°, 9.5° with the
+    // newest shed row a whole step downstream and the trailing-edge ring's pressure over the
+    // wake; docs/validation.md states the excess).
+    let bounds = [(0.20, 5.5f64.to_radians()), (0.135, 2.6f64.to_radians()), (0.09, 0.8f64.to_radians())];
     for ((amplitude, phase), (a, p)) in errors.iter().zip(bounds) {
         assert!(*amplitude < a && *phase < p, "{errors:?} against the bounds {bounds:?}");
     }

@@ -8,15 +8,16 @@
 //! steady lattice exactly. At each step $\Delta t$:
 //!
 //! 1. the wake's vertices move with the freestream ([`WakeModel::Prescribed`]) or with the local
-//!    velocity ([`WakeModel::Free`]); a new row of wake rings joins the trailing edge to where the
-//!    trailing edge was a step before;
+//!    velocity ([`WakeModel::Free`]), the row shed last step by a quarter of the step
+//!    ([`SHED_FRACTION`]); a new row of wake rings joins the trailing edge to that row;
 //! 2. the rings' strengths satisfy no flow through the surface at the control points,
 //!    $(\mathbf V_\infty + \mathbf v - \mathbf V_\text{surface})\cdot\mathbf n = 0$, with the newest wake
 //!    row carrying its trailing-edge ring's strength (the Kutta condition, implicit in the step);
 //!    older rows keep the strengths they were shed with (Kelvin's theorem);
 //! 3. the force is the Kutta–Joukowski force on every bound segment in the flow relative to the
 //!    moving surface, $\rho\\,\Gamma\\,(\mathbf V_\infty + \mathbf v - \mathbf V_\text{surface}) \times \mathbf l$, plus the
-//!    unsteady pressure jump $\rho\\,\partial\Gamma/\partial t$ over each panel's area along its normal.
+//!    unsteady pressure jump $\rho\\,\partial\Gamma/\partial t$ over the surface each ring covers along
+//!    its normal (the trailing-edge ring's first three quarters: its last lies over the wake).
 //!
 //! ```
 //! use morph_panel::unsteady::{RigidMotion, SurfaceGrid, UnsteadyLattice, UvlmOptions};
@@ -58,6 +59,13 @@ use nalgebra::Vector3;
 use rayon::prelude::*;
 use sheet::{ring_velocity, Sheet};
 use std::collections::VecDeque;
+
+/// The share of its first step the newest wake row moves: Katz & Plotkin (§13.8, and the
+/// two-dimensional lumped-vortex method of §13.7) put the latest shed vortex 0.2–0.3 of
+/// $V_\infty\Delta t$ behind the trailing edge. Convecting it a whole step put every shed vortex a
+/// step too far downstream, so the wake lagged the lift too little: 10° of phase lead against
+/// Theodorsen at AR 50, k = 0.1, a chord-long step, and the lift's rise after a start too fast.
+pub const SHED_FRACTION: f64 = 0.25;
 
 /// How the wake moves once shed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -362,9 +370,12 @@ impl<M: Motion> UnsteadyLattice<M> {
         };
         let mut k = 0;
         for wake in &mut self.wakes {
-            for row in &mut wake.rows {
+            for (r, row) in wake.rows.iter_mut().enumerate() {
+                // The row shed last step moves a share of the step: the vorticity shed over a step
+                // then sits where its own shedding put it rather than a whole step downstream.
+                let share = if r == 0 { SHED_FRACTION } else { 1.0 };
                 for v in row.iter_mut() {
-                    *v += dt * (freestream + induced.as_ref().map_or(Vector3::zeros(), |u| u[k]));
+                    *v += share * dt * (freestream + induced.as_ref().map_or(Vector3::zeros(), |u| u[k]));
                     k += 1;
                 }
             }
@@ -680,11 +691,25 @@ impl<M: Motion> UnsteadyLattice<M> {
         }
         let mut unsteady = Vector3::zeros();
         for (rings, offset) in self.rings.iter().zip(&self.offsets) {
+            let mid = |r: usize, j: usize| {
+                let row = r * (rings.spanwise + 1) + j;
+                0.5 * (rings.corners[row] + rings.corners[row + 1])
+            };
             for i in 0..rings.len() {
                 let rate = (self.gamma[offset + i] - previous[offset + i]) / self.step;
-                let f = rho * rate * rings.areas[i] * rings.normals[i];
+                // A ring's jump acts over the surface it covers, centred at its control point; the
+                // trailing-edge ring reaches a quarter panel past the edge, over the wake, which
+                // carries no load: only its first three quarters count, centred at 3/8.
+                let (share, at) = if i / rings.spanwise == rings.chordwise - 1 {
+                    let (front, aft) =
+                        (mid(rings.chordwise - 1, i % rings.spanwise), mid(rings.chordwise, i % rings.spanwise));
+                    (0.75, front + (aft - front) * 0.375)
+                } else {
+                    (1.0, rings.control[i])
+                };
+                let f = rho * rate * share * rings.areas[i] * rings.normals[i];
                 unsteady += f;
-                moment += (rings.control[i] - reference).cross(&f);
+                moment += (at - reference).cross(&f);
             }
         }
         force += unsteady;
