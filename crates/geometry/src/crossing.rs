@@ -1,5 +1,5 @@
-//! Where a straight line enters and leaves the closed surfaces of a mesh: the wake sheets of a
-//! panel mesh are cut where they pass through another surface, and overlapping surfaces are found.
+//! Where a straight line enters and leaves the closed surfaces of a mesh: how a panel mesh finds a
+//! wake sheet that passes through another surface, and surfaces that overlap.
 
 use crate::mesh::SurfaceMesh;
 use nalgebra::Vector3;
