@@ -290,3 +290,30 @@ fn the_mirrored_wake_evaluation_equals_the_direct_one() {
         assert!(a.side.abs() < 1e-12 && a.roll.abs() < 1e-12, "{a:?}");
     }
 }
+
+/// Ptera Software 5.1.0's lift of the same impulsively started wings (`tests/data/ptera`: AR 5 and
+/// 20, 8 uniform chordwise panels and 16 spanwise, α = 5°, a panel's crossing per step), each
+/// step's as a share of its last, Ptera's step `i` taken at `i` steps of travel as its own
+/// convention has it: within 0.03 from two chords of travel on (measured: 0.018, 0.004, 0.000 on
+/// AR 5 and 0.024, 0.008, 0.002 on AR 20 at 2, 5 and 10 chords). After one chord the lattice's
+/// lift is 0.04 ahead of Ptera's (0.882 against 0.843, 0.779 against 0.737); Ptera's wake takes
+/// its strengths a step late (an explicit Kutta condition), this lattice's in the same solve.
+#[test]
+fn an_impulsive_start_follows_ptera_from_two_chords_on() {
+    let folder = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/ptera");
+    for (ar, file) in [(5.0, "impulsive_ar5.json"), (20.0, "impulsive_ar20.json")] {
+        let text = std::fs::read_to_string(folder.join(file)).unwrap();
+        let list = &text[text.find("\"CL\": [").unwrap() + 7..];
+        let ptera: Vec<f64> = list[..list.find(']').unwrap()].split(',').map(|v| v.trim().parse().unwrap()).collect();
+        let options = UvlmOptions::new(10.0).with_step(0.0125);
+        let mut w = UnsteadyLattice::new(wing(ar, 8, 16, 5f64.to_radians()), reference(ar), options).unwrap();
+        let ours = lift(&w.run_for(2.0).unwrap());
+        assert_eq!(ours.len(), ptera.len());
+        for chords in [2usize, 5, 10] {
+            // Ours: step k ends at (k + 1) steps of travel; Ptera's step i at i.
+            let (k, i) = (8 * chords - 1, 8 * chords);
+            let (a, b) = (ours[k] / ours[ours.len() - 1], ptera[i] / ptera[ptera.len() - 1]);
+            assert!((a - b).abs() < 0.03, "AR {ar}, {chords} chords: {a} against Ptera's {b}");
+        }
+    }
+}
