@@ -63,7 +63,7 @@ pub use avl_run::{parse_run_cases, Constraint, RunCase};
 pub use body::{BodyShape, SlenderBody};
 pub use error::{GeometryError, Result};
 pub use lattice::{ControlGroup, ControlPanel, Lattice, LatticePanel, LatticeSurface, Strip, VortexPlacement};
-pub use mesh::{MeshPanel, PanelGrid, PanelKind, SurfaceMesh, WakePanel};
+pub use mesh::{MeshConflicts, MeshPanel, PanelGrid, PanelKind, SurfaceMesh, WakePanel};
 pub use morph::{MorphParameters, PivotingWing, TelescopingWing};
 pub use naca::{Naca4, TrailingEdge};
 pub use polar::Cdcl;

@@ -80,6 +80,21 @@ pub struct WakePanel {
     pub lower: usize,
 }
 
+/// Where a mesh's closed surfaces meet each other or a wake ([`SurfaceMesh::conflicts`]); the
+/// panel method needs both lists empty.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct MeshConflicts {
+    /// Pairs of surfaces (by index, the lower first) whose closed meshes overlap or share a face:
+    /// a panel's centroid, moved a hair outward, lies inside the other surface (two surfaces
+    /// meeting at a fold, a fin standing inside a tail).
+    pub overlaps: Vec<(usize, usize)>,
+    /// Pairs (surface whose wake, surface it passes through) where a wake panel, thickened by half
+    /// its width either side, runs through another closed surface. A flat doublet wake through a
+    /// body whose interior potential the panel method holds constant makes that condition
+    /// impossible to meet, and the solution spikes with the shape there.
+    pub wake_crossings: Vec<(usize, usize)>,
+}
+
 /// A closed surface mesh with its wake.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct SurfaceMesh {
@@ -113,12 +128,14 @@ impl SurfaceMesh {
         Ok(mesh)
     }
 
-    /// The pairs (surface whose wake, surface it passes through) where a wake panel, thickened
-    /// by half its width either side, runs through another closed surface. A flat doublet wake through a body whose
-    /// interior potential the panel method holds constant makes that condition impossible to
-    /// meet, and the solution is not to be trusted there (it spikes with the shape).
-    pub fn wake_crossings(&self) -> Vec<(usize, usize)> {
+    /// Where the closed surfaces conflict with each other or with a wake ([`MeshConflicts`]),
+    /// each surface's panels triangulated once for both tests.
+    pub fn conflicts(&self) -> MeshConflicts {
         let bodies = crate::crossing::Bodies::of(self);
+        MeshConflicts { overlaps: self.overlaps(&bodies), wake_crossings: self.wake_crossings(&bodies) }
+    }
+
+    fn wake_crossings(&self, bodies: &crate::crossing::Bodies) -> Vec<(usize, usize)> {
         let mut pairs: Vec<(usize, usize)> = Vec::new();
         for w in &self.wake {
             let own = self.panels[w.upper].surface;
@@ -140,11 +157,7 @@ impl SurfaceMesh {
         pairs
     }
 
-    /// The pairs of surfaces whose closed meshes overlap or share a face: a panel's centroid,
-    /// moved a hair outward, lies inside the other surface (two surfaces meeting at a fold, a fin
-    /// standing inside a tail). The panel method needs every closed mesh apart.
-    pub fn overlaps(&self) -> Vec<(usize, usize)> {
-        let bodies = crate::crossing::Bodies::of(self);
+    fn overlaps(&self, bodies: &crate::crossing::Bodies) -> Vec<(usize, usize)> {
         let size = self.vertices.iter().fold(0.0f64, |m, v| m.max(v.amax())).max(1e-12);
         let mut pairs: Vec<(usize, usize)> = Vec::new();
         for panel in &self.panels {

@@ -182,10 +182,11 @@ impl PanelMethod {
             return Err(PanelError::OpenMesh);
         }
         let name = |i: usize| mesh.surface_names.get(i).cloned().unwrap_or_else(|| format!("surface {i}"));
-        if let Some(&(first, second)) = mesh.overlaps().first() {
+        let conflicts = mesh.conflicts();
+        if let Some(&(first, second)) = conflicts.overlaps.first() {
             return Err(PanelError::SurfacesOverlap { first: name(first), second: name(second) });
         }
-        if let Some(&(wake, surface)) = mesh.wake_crossings().first() {
+        if let Some(&(wake, surface)) = conflicts.wake_crossings.first() {
             return Err(PanelError::WakeThroughSurface { wake: name(wake), surface: name(surface) });
         }
         let frames: Vec<PanelFrame> = mesh
