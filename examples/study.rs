@@ -94,20 +94,22 @@ fn run() -> Result<()> {
     let bar = progress_bar(grid.node_count() as u64, "database");
     let options = DatabaseOptions::default().with_method(args.method);
     let started = Instant::now();
-    let tables = match database::build(&def, &grid, &options, &|_, _| bar.inc(1)) {
-        Ok(tables) => tables,
-        Err(e) => {
-            bar.finish_and_clear();
-            let (solved, failed) = partial_database(&def, &grid, &options, &out)?;
-            return Err(format!(
-                "{e}\n{solved} of {} nodes solved and written to {} ({failed} failed); nothing further is computed",
-                grid.node_count(),
-                out.join("database_partial.csv").display()
-            )
-            .into());
-        }
-    };
+    let rows = database::node_rows(&def, &grid.node_states(), &options, &|_, _| bar.inc(1));
     bar.finish_and_clear();
+    let failed = rows.iter().filter(|r| r.is_err()).count();
+    if failed > 0 {
+        partial_database(&def, &grid, &rows, &out)?;
+        return Err(format!(
+            "{failed} of {} nodes failed; the {} solved are written to {}, and nothing further is computed",
+            grid.node_count(),
+            grid.node_count() - failed,
+            out.join("database_partial.csv").display()
+        )
+        .into());
+    }
+    let rows = rows.into_iter().collect::<std::result::Result<Vec<_>, _>>()?;
+    let shard = database::Shard { nodes: 0..grid.node_count(), rows };
+    let tables = database::merge(&def, &grid, &[shard])?;
     let solver = match args.method {
         Method::VortexLattice => "vortex lattice",
         Method::Panel => "source-doublet panel method (controls by the turned normals aft of each hinge)",
@@ -213,37 +215,29 @@ fn run() -> Result<()> {
     Ok(())
 }
 
-/// Every node solved on its own after a database failed: the solved ones written to
-/// `database_partial.csv` (`<parameters>,<coefficients>`, one row a node), each failure named on
-/// stderr. Returns how many were solved and how many failed.
+/// The nodes solved when some failed: written to `database_partial.csv`
+/// (`<parameters>,<coefficients>`, one row a node), each failure named on stderr.
 fn partial_database(
     def: &AircraftDefinition,
     grid: &morph_dynamics::dynamics::table::Grid,
-    options: &DatabaseOptions,
+    rows: &[std::result::Result<Vec<f64>, morph_dynamics::panel::PanelError>],
     out: &Path,
-) -> Result<(usize, usize)> {
-    use rayon::prelude::*;
-    let states = grid.node_states();
-    let rows: Vec<_> = states.par_iter().map(|s| database::coefficients(def, s.values(), options)).collect();
+) -> Result<()> {
     let named = morph_dynamics::dynamics::table::CoefficientTables::new(grid.clone()).with_controls(def.controls())?;
     let keys: Vec<String> = database::keys(def).iter().map(|k| named.name(k)).collect();
     let mut csv = format!("{},{}\n", def.parameter_names().join(","), keys.join(","));
-    let mut failed = 0;
-    for (state, row) in states.iter().zip(&rows) {
-        let node: Vec<String> = state.values().iter().map(|v| format!("{v:.6}")).collect();
+    for (state, row) in grid.node_states().iter().zip(rows) {
         match row {
             Ok(values) => {
+                let node: Vec<String> = state.values().iter().map(|v| format!("{v:.6}")).collect();
                 let values: Vec<String> = values.iter().map(|v| format!("{v:.9e}")).collect();
                 let _ = writeln!(csv, "{},{}", node.join(","), values.join(","));
             }
-            Err(e) => {
-                failed += 1;
-                eprintln!("study: node {}: {e}", node.join(", "));
-            }
+            Err(e) => eprintln!("study: {e}"),
         }
     }
     std::fs::write(out.join("database_partial.csv"), csv)?;
-    Ok((rows.len() - failed, failed))
+    Ok(())
 }
 
 /// Reference area, chord and span of the tables at a shape.

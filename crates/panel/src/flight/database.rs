@@ -18,6 +18,7 @@ use crate::loads::{Coefficients, StabilityDerivatives};
 use crate::source_doublet::{PanelMethod, PanelOptions};
 use crate::vortex_lattice::{VlmOptions, VortexLattice};
 use morph_dynamics_core::coefficient::{Coefficient, Load, Variable};
+use morph_dynamics_core::morph::MorphState;
 use morph_dynamics_core::table::{Axis, CoefficientTables, Grid};
 use morph_geometry::definition::AircraftDefinition;
 use morph_geometry::{Lattice, SurfaceMesh};
@@ -295,8 +296,23 @@ pub fn build_shard(
     }
     let nodes = shard_nodes(grid.node_count(), index, count)?;
     let states = grid.node_states();
+    let rows =
+        node_rows(definition, &states[nodes.clone()], options, progress).into_iter().collect::<Result<Vec<_>>>()?;
+    Ok(Shard { nodes, rows })
+}
+
+/// The coefficients of each of the morph states `states` (in the order of [`keys`]), solved in
+/// parallel, each node's own result: an error names its node's parameter values
+/// ([`PanelError::AtNode`]), and the other nodes are solved all the same (what a caller writes
+/// when some fail). `progress` is told how many are done after each one.
+pub fn node_rows(
+    definition: &AircraftDefinition,
+    states: &[MorphState],
+    options: &DatabaseOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Vec<Result<Vec<f64>>> {
     let done = AtomicUsize::new(0);
-    let rows = states[nodes.clone()]
+    states
         .par_iter()
         .map(|s| {
             let row = coefficients(definition, s.values(), options).map_err(|e| {
@@ -304,11 +320,10 @@ pub fn build_shard(
                 let node: Vec<String> = names.zip(s.values()).map(|(n, v)| format!("{n} = {v:.6}")).collect();
                 PanelError::AtNode { node: node.join(", "), source: Box::new(e) }
             });
-            progress(done.fetch_add(1, Ordering::Relaxed) + 1, nodes.len());
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1, states.len());
             row
         })
-        .collect::<Result<Vec<_>>>()?;
-    Ok(Shard { nodes, rows })
+        .collect()
 }
 
 /// The database over `grid` in one piece.
