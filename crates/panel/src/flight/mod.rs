@@ -13,6 +13,7 @@
 //! - [`in_the_loop`]: the lattice of the current shape solved during a simulation;
 //! - [`coupled`]: the lattice in the loop with the unsteady lattice's shed-wake departure from it;
 //! - [`morphing`]: a definition's surfaces as the unsteady lattice's moving grids.
+//! - [`shard_file`]: a database, whole or a shard of it, as one text file.
 
 pub mod adapter;
 pub mod avl;
@@ -20,6 +21,7 @@ pub mod coupled;
 pub mod database;
 pub mod in_the_loop;
 pub mod morphing;
+pub mod shard_file;
 
 /// The flight crate's types a database returns and takes, so that a user of this crate alone can
 /// name them.
