@@ -478,7 +478,9 @@ fn stencils(mesh: &SurfaceMesh) -> Vec<Stencil> {
     let n = mesh.panels.len();
     let kutta: std::collections::HashSet<(usize, usize)> =
         mesh.wake.iter().flat_map(|w| [(w.upper, w.lower), (w.lower, w.upper)]).collect();
-    let mut edges: HashMap<(usize, usize), Vec<usize>> = HashMap::new();
+    // Ordered, so that the neighbours' order, and the least-squares sums over them, are the same in
+    // every run (a hash map's order changes from process to process).
+    let mut edges: std::collections::BTreeMap<(usize, usize), Vec<usize>> = std::collections::BTreeMap::new();
     for (i, p) in mesh.panels.iter().enumerate() {
         for k in 0..4 {
             let (a, b) = (p.vertices[k], p.vertices[(k + 1) % 4]);
