@@ -32,7 +32,7 @@
 
 mod common;
 
-use common::{line_plot, output_folder, Claims, Series};
+use common::{output_folder, Claims};
 use morph_dynamics::control::trim::{trim, Trim, TrimBounds, TrimTarget};
 use morph_dynamics::dynamics::aero::{AeroInput, AeroModel, TableAero};
 use morph_dynamics::dynamics::aircraft::{Aircraft, State};
@@ -52,6 +52,7 @@ use morph_dynamics::panel::flight::in_the_loop::{LatticeInTheLoop, LoopOptions};
 use morph_dynamics::panel::flight::morphing::MorphingMotion;
 use morph_dynamics::panel::unsteady::{UnsteadyLattice, UvlmOptions};
 use morph_dynamics::panel::{FlowCondition, SurfaceMotion, VlmOptions, VortexCore, VortexLattice};
+use morph_report::{line_plot, Series};
 use rayon::prelude::*;
 use std::error::Error;
 use std::fmt::Write as _;

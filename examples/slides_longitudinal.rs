@@ -9,7 +9,7 @@
 
 mod common;
 
-use common::{line_plot, output_folder, Claims, Series};
+use common::{output_folder, Claims};
 use morph_dynamics::dynamics::aero::{Controls, TableAero};
 use morph_dynamics::dynamics::aircraft::Propulsion;
 use morph_dynamics::dynamics::atmosphere::isa;
@@ -28,6 +28,7 @@ use morph_dynamics::geometry::{
 use morph_dynamics::nalgebra::{Matrix3, Vector3};
 use morph_dynamics::panel::source_doublet::{PanelMethod, PanelOptions};
 use morph_dynamics::panel::FlowCondition;
+use morph_report::{line_plot, Series};
 
 type Result<T> = std::result::Result<T, Box<dyn std::error::Error>>;
 

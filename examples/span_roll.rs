@@ -19,7 +19,7 @@
 
 mod common;
 
-use common::{line_plot, output_folder, Claims, Series};
+use common::{output_folder, Claims};
 use morph_dynamics::control::trim::{trim, TrimBounds, TrimTarget};
 use morph_dynamics::dynamics::aero::{Controls, TableAero};
 use morph_dynamics::dynamics::builtin;
@@ -39,6 +39,7 @@ use morph_dynamics::geometry::{Airfoil, Lattice, LiftingSurface, Naca4, Referenc
 use morph_dynamics::nalgebra::{Vector1, Vector3};
 use morph_dynamics::panel::flight::database::{self, DatabaseOptions};
 use morph_dynamics::panel::{FlowCondition, VlmOptions, VortexLattice};
+use morph_report::{line_plot, Series};
 
 /// The default aircraft's cruise: 60 ft/s at 200 ft.
 static CRUISE: std::sync::LazyLock<morph_dynamics::geometry::definition::CruiseDefinition> =

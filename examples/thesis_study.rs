@@ -20,7 +20,7 @@
 
 mod common;
 
-use common::{line_plot, output_folder, time_coloured_plot, Claims, Series, TimedSeries};
+use common::{output_folder, Claims};
 use morph_dynamics::control::frozen::{
     along_trajectory, modes_of_sequence, prediction_errors, rate_ratio, FrozenModes,
 };
@@ -47,6 +47,7 @@ use morph_dynamics::dynamics::table::{Bounds, CoefficientTables};
 use morph_dynamics::geometry::definition::AircraftDefinition;
 use morph_dynamics::nalgebra::{Complex, DMatrix};
 use morph_dynamics::panel::flight::database::{self, DatabaseOptions};
+use morph_report::{line_plot, time_coloured_plot, Series, TimedSeries};
 use std::error::Error;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -86,7 +87,7 @@ fn main() -> Result<()> {
     // longitudinal tables (and constant lateral derivatives).
     let file = builtin::definition();
     let grid = thesis_grid()?;
-    let bar = common::progress_bar(grid.node_count() as u64, "database");
+    let bar = morph_report::progress_bar(grid.node_count() as u64, "database");
     let progress = |_done: usize, _total: usize| bar.inc(1);
     let ours = database::build(&file, &grid, &DatabaseOptions::default(), &progress)?
         .select(&morph_dynamics::dynamics::builtin::TABLES)?;

@@ -1,4 +1,4 @@
-//! Runs an AVL geometry file through the vortex-lattice solver, in AVL's placement and with its core
+//! `morph avl`: runs an AVL geometry file through the vortex-lattice solver, in AVL's placement and with its core
 //! and trailing-leg forces (`AvlGeometry::lattice`, `VlmOptions::avl`), and prints one JSON object:
 //! the totals `CL`, `CD` (with the file's `CDp`), `CDi`, `CDp`, `CY`, and the stability-axis moments
 //! `Cl`, `Cm`, `Cn` (AVL's `Cl'tot`, `Cmtot`, `Cn'tot`); the Trefftz plane's `CDff`, `CLff`, `CYff`
@@ -12,11 +12,11 @@
 //! which grows with lift and which a lattice of zero thickness does not have.
 //!
 //! ```text
-//! cargo run --release --example avl_case -- FILE.avl [--alpha DEG] [--beta DEG] [--method vlm|panel] [--strips]
-//! cargo run --release --example avl_case -- FILE.avl --run FILE.run [--case N]
-//! cargo run --release --example avl_case -- FILE.avl --mass FILE.mass --velocity V --modes \
+//! morph avl FILE.avl [--alpha DEG] [--beta DEG] [--method vlm|panel] [--strips]
+//! morph avl FILE.avl --run FILE.run [--case N]
+//! morph avl FILE.avl --mass FILE.mass --velocity V --modes \
 //!     [--apparent-mass | --apparent-mass-as-avl] [--elevator NAME]
-//! cargo run --release --example avl_case -- FILE.avl --mass FILE.mass --run FILE.run [--case N] --modes \
+//! morph avl FILE.avl --mass FILE.mass --run FILE.run [--case N] --modes \
 //!     [--apparent-mass-as-avl]
 //! ```
 //!
@@ -39,8 +39,10 @@
 //! stands (its lift need not carry the weight), at its velocity, elevation and bank, with the
 //! case's own mass and inertia.
 //!
-//! A file that cannot be read prints the reason (with its line) and exits with code 2.
+//! A file that cannot be read gives the reason (with its line), and `morph avl` exits with code 2.
 
+use crate::{input, MethodArg, Result};
+use clap::Args;
 use morph_dynamics::control::level::{level_flight, modes_about};
 use morph_dynamics::control::modes::ModeKind;
 use morph_dynamics::control::trim::{TrimBounds, TrimTarget};
@@ -54,124 +56,133 @@ use morph_dynamics::panel::flight::avl::{
 };
 use morph_dynamics::panel::source_doublet::{PanelMethod, PanelOptions};
 use morph_dynamics::panel::{avl_model, FlowCondition, ResolutionWarning, StabilityDerivatives, MAX_MACH};
-use std::path::PathBuf;
-use std::process::ExitCode;
-
-mod common;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-struct Arguments {
-    file: PathBuf,
-    alpha: f64,
-    beta: f64,
-    panel: bool,
-    mass: Option<PathBuf>,
-    velocity: Option<f64>,
-    modes: bool,
-    apparent_mass: Option<ApparentMass>,
-    elevator: Option<String>,
-    strips: bool,
-    run: Option<PathBuf>,
-    case: Option<usize>,
-    mach: Option<f64>,
+/// `morph avl`'s arguments.
+#[derive(Debug, Clone, Args)]
+#[command(about = "An AVL geometry file through the vortex lattice or the panel method: one JSON object on stdout")]
+pub struct AvlArgs {
+    /// The AVL geometry file.
+    pub file: PathBuf,
+    /// Angle of attack, degrees.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_name = "DEG")]
+    pub alpha: f64,
+    /// Sideslip, degrees.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_name = "DEG")]
+    pub beta: f64,
+    /// The solver.
+    #[arg(long, value_enum, default_value_t = MethodArg::Vlm)]
+    pub method: MethodArg,
+    /// Mach number of the Prandtl–Glauert correction (default: the file's).
+    #[arg(long, value_name = "M")]
+    pub mach: Option<f64>,
+    /// Print AVL's strip table (`strips`) too.
+    #[arg(long)]
+    pub strips: bool,
+    /// An AVL run file: its cases solved to their constraints (or, with --modes, the case's modes).
+    #[arg(long, value_name = "FILE.run")]
+    pub run: Option<PathBuf>,
+    /// The run case (1, 2, …; default: every case, or 1 with --modes).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub case: Option<u64>,
+    /// An AVL mass file (for --modes).
+    #[arg(long, value_name = "FILE.mass")]
+    pub mass: Option<PathBuf>,
+    /// Airspeed of the level-flight trim, m/s (for --modes).
+    #[arg(long, value_name = "V")]
+    pub velocity: Option<f64>,
+    /// Trim level flight (or take the run case) and print the modes' eigenvalues.
+    #[arg(long)]
+    pub modes: bool,
+    /// Add the surfaces' flat-plate apparent mass and inertia (with --modes).
+    #[arg(long, conflicts_with = "apparent_mass_as_avl")]
+    pub apparent_mass: bool,
+    /// Add AVL's block-diagonal apparent mass, as AVL's MODE does (with --modes).
+    #[arg(long)]
+    pub apparent_mass_as_avl: bool,
+    /// The trim's elevator (default: the first control whose name contains "elev").
+    #[arg(long, value_name = "NAME")]
+    pub elevator: Option<String>,
 }
 
-fn arguments() -> Result<Arguments, String> {
-    let mut args = std::env::args().skip(1);
-    let (mut file, mut alpha, mut beta, mut panel) = (None, 0.0, 0.0, false);
-    let (mut mass, mut velocity, mut modes, mut apparent_mass, mut elevator) = (None, None, false, None, None);
-    let mut strips = false;
-    let (mut run, mut case, mut mach) = (None, None, None);
-    while let Some(arg) = args.next() {
-        let mut number = |name: &str| -> Result<f64, String> {
-            args.next().and_then(|v| v.parse().ok()).ok_or_else(|| format!("{name} needs a number of degrees"))
-        };
-        match arg.as_str() {
-            "--alpha" => alpha = number("--alpha")?,
-            "--beta" => beta = number("--beta")?,
-            "--mass" => mass = Some(PathBuf::from(args.next().ok_or("--mass needs a file")?)),
-            "--velocity" => {
-                let v = args.next().and_then(|v| v.parse::<f64>().ok()).ok_or("--velocity needs a number of m/s")?;
-                velocity = Some(v);
-            }
-            "--mach" => {
-                mach = Some(args.next().and_then(|v| v.parse::<f64>().ok()).ok_or("--mach needs a Mach number")?)
-            }
-            "--modes" => modes = true,
-            "--strips" => strips = true,
-            "--run" => run = Some(PathBuf::from(args.next().ok_or("--run needs a run file")?)),
-            "--case" => {
-                let n = args.next().and_then(|v| v.parse::<usize>().ok()).filter(|n| *n > 0);
-                case = Some(n.ok_or("--case needs a run case's number (1, 2, …)")?);
-            }
-            "--apparent-mass" => apparent_mass = Some(ApparentMass::FlatPlate),
-            "--apparent-mass-as-avl" => apparent_mass = Some(ApparentMass::Avl),
-            "--elevator" => elevator = Some(args.next().ok_or("--elevator needs a control name")?),
-            "--method" => match args.next().unwrap_or_default().as_str() {
-                "vlm" => panel = false,
-                "panel" => panel = true,
-                other => return Err(format!("unknown method {other:?} (vlm or panel)")),
-            },
-            _ if file.is_none() && !arg.starts_with("--") => file = Some(PathBuf::from(arg)),
-            _ => return Err(format!("unexpected argument {arg:?}")),
+impl AvlArgs {
+    /// The file at α = β = 0 by the vortex lattice, every other option at its default.
+    pub fn file(path: impl Into<PathBuf>) -> Self {
+        Self {
+            file: path.into(),
+            alpha: 0.0,
+            beta: 0.0,
+            method: MethodArg::Vlm,
+            mach: None,
+            strips: false,
+            run: None,
+            case: None,
+            mass: None,
+            velocity: None,
+            modes: false,
+            apparent_mass: false,
+            apparent_mass_as_avl: false,
+            elevator: None,
         }
     }
-    let file = file.ok_or("usage: avl_case FILE.avl [--alpha DEG] [--beta DEG]")?;
-    if modes && (mass.is_none() || (velocity.is_none() && run.is_none())) {
-        return Err("--modes needs --mass FILE.mass and --velocity V (or --run FILE.run [--case N])".into());
+
+    fn apparent_mass_model(&self) -> Option<ApparentMass> {
+        match (self.apparent_mass, self.apparent_mass_as_avl) {
+            (true, _) => Some(ApparentMass::FlatPlate),
+            (_, true) => Some(ApparentMass::Avl),
+            _ => None,
+        }
     }
-    if modes && panel {
-        return Err("--modes runs the vortex lattice only".into());
-    }
-    Ok(Arguments {
-        file,
-        alpha: alpha.to_radians(),
-        beta: beta.to_radians(),
-        panel,
-        mass,
-        velocity,
-        modes,
-        apparent_mass,
-        elevator,
-        strips,
-        run,
-        case,
-        mach,
-    })
 }
 
-fn run() -> Result<String, String> {
-    let args = arguments()?;
+/// The case `args` names, as one JSON object (an array of them for a run file's cases): the
+/// module's keys, AVL's names.
+pub fn case(args: &AvlArgs) -> Result<String> {
+    if args.modes && (args.mass.is_none() || (args.velocity.is_none() && args.run.is_none())) {
+        return Err("--modes needs --mass FILE.mass and --velocity V (or --run FILE.run [--case N])".into());
+    }
+    if args.modes && args.method == MethodArg::Panel {
+        return Err("--modes runs the vortex lattice only".into());
+    }
+    for (name, v) in [("--alpha", args.alpha), ("--beta", args.beta)] {
+        if !v.is_finite() {
+            return Err(format!("{name} {v}: a finite number of degrees").into());
+        }
+    }
+    let (alpha, beta) = (args.alpha.to_radians(), args.beta.to_radians());
+    let case = args.case.map(|n| n as usize);
     let mut geometry = AvlGeometry::read(&args.file).map_err(|e| format!("{}: {e}", args.file.display()))?;
     // The case's Mach: `--mach`, else the file's (AVL 3.32's OPER starts at 0 whatever the file says).
     geometry.mach = args.mach.unwrap_or(geometry.mach);
     if !(0.0..=MAX_MACH).contains(&geometry.mach) {
-        return Err(format!("Mach {} is outside 0 … {MAX_MACH} (Prandtl–Glauert is subsonic)", geometry.mach));
+        return Err(format!("Mach {} is outside 0 … {MAX_MACH} (Prandtl–Glauert is subsonic)", geometry.mach).into());
     }
     warn_of_the_file(&args.file, &geometry);
-    if geometry.surfaces.is_empty() && (args.panel || args.modes) {
+    if geometry.surfaces.is_empty() && (args.method == MethodArg::Panel || args.modes) {
         return Err(format!(
             "{}: a file of bodies alone runs with the vortex lattice's body model only",
             args.file.display()
-        ));
+        )
+        .into());
     }
     let start = Instant::now();
-    let flow = FlowCondition { beta: args.beta, ..FlowCondition::new(1.0, args.alpha) };
-    if args.panel {
+    let flow = FlowCondition { beta, ..FlowCondition::new(1.0, alpha) };
+    if args.method == MethodArg::Panel {
         return panel(&geometry, &flow, start);
     }
     if let (true, Some(file), Some(run)) = (args.modes, &args.mass, &args.run) {
-        return modes_at_run_case(&geometry, file, run, args.case.unwrap_or(1), &args);
+        return modes_at_run_case(&geometry, file, run, case.unwrap_or(1), args);
     }
     if let Some(run) = &args.run {
-        return run_cases(&geometry, run, args.case);
+        return run_cases(&geometry, run, case);
     }
     if let (true, Some(file), Some(velocity)) = (args.modes, &args.mass, args.velocity) {
-        return modes(&geometry, file, velocity, &args);
+        return modes(&geometry, file, velocity, args);
     }
-    let model = avl_model(&geometry, geometry.reference, geometry.mach).map_err(|e| e.to_string())?;
+    let model = avl_model(&geometry, geometry.reference, geometry.mach).map_err(input)?;
     warn(&geometry, &model.resolution_warnings());
-    let (s, mut d) = model.derivatives(&flow).map_err(|e| e.to_string())?;
+    let (s, mut d) = model.derivatives(&flow).map_err(input)?;
     with_avl_profile_drag_slope(&mut d, geometry.cdp, flow.beta);
     let solve_ms = start.elapsed().as_secs_f64() * 1e3;
     let c = s.total.coefficients;
@@ -208,15 +219,15 @@ fn run() -> Result<String, String> {
 
 /// AVL's run cases of `file` (all, or case `only`), each solved to its constraints as AVL's `X`
 /// solves it: a JSON array of the converged states with every coefficient.
-fn run_cases(geometry: &AvlGeometry, file: &std::path::Path, only: Option<usize>) -> Result<String, String> {
+fn run_cases(geometry: &AvlGeometry, file: &Path, only: Option<usize>) -> Result<String> {
     let text = std::fs::read_to_string(file).map_err(|e| format!("{}: {e}", file.display()))?;
     let cases = parse_run_cases(&text).map_err(|e| format!("{}: {e}", file.display()))?;
     if let Some(n) = only.filter(|n| !cases.iter().any(|c| c.number == *n)) {
-        return Err(format!("{}: no run case {n} (the file has {})", file.display(), cases.len()));
+        return Err(format!("{}: no run case {n} (the file has {})", file.display(), cases.len()).into());
     }
     let mut out = Vec::new();
     for case in cases.iter().filter(|c| only.is_none_or(|n| c.number == n)) {
-        let r = solve_avl_run_case(geometry, case).map_err(|e| e.to_string())?;
+        let r = solve_avl_run_case(geometry, case).map_err(input)?;
         let c = r.solution.total.coefficients;
         let cdo = case.parameter("CDo").unwrap_or(geometry.cdp);
         let with = with_avl_profile_drag(c, cdo, r.flow.beta);
@@ -300,13 +311,7 @@ fn strip_table(geometry: &AvlGeometry, strips: &[morph_dynamics::panel::StripLoa
 
 /// The modes about run case `number` of `run` as AVL's `MODE` takes them: the case solved and
 /// linearised as it stands, at its velocity, elevation and bank, with its own mass properties.
-fn modes_at_run_case(
-    geometry: &AvlGeometry,
-    file: &std::path::Path,
-    run: &std::path::Path,
-    number: usize,
-    args: &Arguments,
-) -> Result<String, String> {
+fn modes_at_run_case(geometry: &AvlGeometry, file: &Path, run: &Path, number: usize, args: &AvlArgs) -> Result<String> {
     let text = std::fs::read_to_string(run).map_err(|e| format!("{}: {e}", run.display()))?;
     let cases = parse_run_cases(&text).map_err(|e| format!("{}: {e}", run.display()))?;
     let case = cases
@@ -314,10 +319,10 @@ fn modes_at_run_case(
         .find(|c| c.number == number)
         .ok_or_else(|| format!("{}: no run case {number} (the file has {})", run.display(), cases.len()))?;
     let mass = AvlMass::read(file).map_err(|e| format!("{}: {e}", file.display()))?.as_in_run_case(case);
-    let aircraft = avl_aircraft(geometry, &mass, args.elevator.as_deref()).map_err(|e| e.to_string())?;
-    let (state, controls) = run_case_state(geometry, &aircraft, case).map_err(|e| e.to_string())?;
-    let added = args.apparent_mass.map(|model| apparent_mass(&aircraft.aero, &mass, model));
-    let (_, modes) = modes_about(&aircraft, &state, &controls, 0.0, added.as_ref()).map_err(|e| e.to_string())?;
+    let aircraft = avl_aircraft(geometry, &mass, args.elevator.as_deref()).map_err(input)?;
+    let (state, controls) = run_case_state(geometry, &aircraft, case).map_err(input)?;
+    let added = args.apparent_mass_model().map(|model| apparent_mass(&aircraft.aero, &mass, model));
+    let (_, modes) = modes_about(&aircraft, &state, &controls, 0.0, added.as_ref()).map_err(input)?;
     let velocity = state.fixed_rows::<3>(0).norm();
     Ok(format!(
         "{{\"case\": {number}, \"alpha_deg\": {}, \"elevator_deg\": {}, \"elevator\": \"{}\", \"velocity\": {velocity}, \"modes\": [{}]}}",
@@ -344,24 +349,24 @@ fn mode_entries(modes: &[morph_dynamics::control::modes::Mode]) -> String {
 }
 
 /// Level-flight trim and modes.
-fn modes(geometry: &AvlGeometry, file: &std::path::Path, velocity: f64, args: &Arguments) -> Result<String, String> {
+fn modes(geometry: &AvlGeometry, file: &Path, velocity: f64, args: &AvlArgs) -> Result<String> {
     let mass = AvlMass::read(file).map_err(|e| format!("{}: {e}", file.display()))?;
     for line in &mass.ignored_lines {
-        eprintln!("avl_case: warning: {}: line {line} ignored (not a setting or a row of numbers)", file.display());
+        eprintln!("morph avl: warning: {}: line {line} ignored (not a setting or a row of numbers)", file.display());
     }
     for (line, warning) in &mass.warnings {
         let at = if *line == 0 { "the totals".to_string() } else { format!("line {line}") };
-        eprintln!("avl_case: warning: {}: {at}: {warning}", file.display());
+        eprintln!("morph avl: warning: {}: {at}: {warning}", file.display());
     }
     if !(velocity.is_finite() && velocity > 0.0) {
-        return Err(format!("--velocity {velocity}: a finite, positive airspeed in m/s"));
+        return Err(format!("--velocity {velocity}: a finite, positive airspeed in m/s").into());
     }
-    let aircraft = avl_aircraft(geometry, &mass, args.elevator.as_deref()).map_err(|e| e.to_string())?;
+    let aircraft = avl_aircraft(geometry, &mass, args.elevator.as_deref()).map_err(input)?;
     let mut bounds = TrimBounds::default();
     (bounds.alpha, bounds.elevator) = (TRIM_ALPHA, TRIM_ELEVATOR);
     let target = TrimTarget { airspeed: velocity, altitude: 0.0, flight_path_angle: 0.0, time: 0.0 };
-    let added = args.apparent_mass.map(|model| apparent_mass(&aircraft.aero, &mass, model));
-    let flight = level_flight(&aircraft, &target, &bounds, added.as_ref()).map_err(|e| e.to_string())?;
+    let added = args.apparent_mass_model().map(|model| apparent_mass(&aircraft.aero, &mass, model));
+    let flight = level_flight(&aircraft, &target, &bounds, added.as_ref()).map_err(input)?;
     let t = &flight.trim;
     let input = AeroInput::from_velocity(
         &morph_dynamics::nalgebra::Vector3::new(t.state[0], t.state[1], t.state[2]),
@@ -370,8 +375,8 @@ fn modes(geometry: &AvlGeometry, file: &std::path::Path, velocity: f64, args: &A
         t.controls,
         MorphState::default(),
     )
-    .map_err(|e| e.to_string())?;
-    let lift_coefficient = aircraft.aero.lift_coefficient(&input).map_err(|e| e.to_string())?;
+    .map_err(input)?;
+    let lift_coefficient = aircraft.aero.lift_coefficient(&input).map_err(crate::input)?;
     Ok(format!(
         "{{\"alpha_deg\": {}, \"elevator_deg\": {}, \"CL\": {}, \"elevator\": \"{}\", \"velocity\": {velocity}, \"modes\": [{}]}}",
         flight.trim.alpha.to_degrees(),
@@ -383,18 +388,18 @@ fn modes(geometry: &AvlGeometry, file: &std::path::Path, velocity: f64, args: &A
 }
 
 /// The same case by the source–doublet panel method.
-fn panel(geometry: &AvlGeometry, flow: &FlowCondition, start: Instant) -> Result<String, String> {
+fn panel(geometry: &AvlGeometry, flow: &FlowCondition, start: Instant) -> Result<String> {
     if geometry.mach != 0.0 {
-        eprintln!("avl_case: warning: the panel method is incompressible: Mach {} is not applied", geometry.mach);
+        eprintln!("morph avl: warning: the panel method is incompressible: Mach {} is not applied", geometry.mach);
     }
     if !geometry.bodies.is_empty() || geometry.surface_options.iter().any(|o| o.cdcl.iter().any(Option::is_some)) {
-        eprintln!("avl_case: warning: the panel method models neither the file's bodies nor its CDCL polars");
+        eprintln!("morph avl: warning: the panel method models neither the file's bodies nor its CDCL polars");
     }
     let mesh = SurfaceMesh::closed(&geometry.surfaces, 50.0 * geometry.reference.span)
         .map_err(|e| format!("panel method: {e}"))?;
-    let model = PanelMethod::new(mesh, geometry.reference, PanelOptions::default()).map_err(|e| e.to_string())?;
+    let model = PanelMethod::new(mesh, geometry.reference, PanelOptions::default()).map_err(input)?;
     warn(geometry, &model.resolution_warnings());
-    let (s, d) = model.derivatives(flow).map_err(|e| e.to_string())?;
+    let (s, d) = model.derivatives(flow).map_err(input)?;
     let solve_ms = start.elapsed().as_secs_f64() * 1e3;
     let c = s.total.coefficients;
     let aspect = geometry.reference.span.powi(2) / geometry.reference.area;
@@ -429,7 +434,7 @@ fn derivative_fields(d: &StabilityDerivatives) -> Vec<(String, f64)> {
     }
     if !d.neutral_point.is_finite() {
         eprintln!(
-            "avl_case: warning: Xnp is undefined (|CLa| = {:.3e} /rad is below {:.3} /rad): printed as null",
+            "morph avl: warning: Xnp is undefined (|CLa| = {:.3e} /rad is below {:.3} /rad): printed as null",
             d.alpha.lift.abs(),
             morph_dynamics::panel::loads::MIN_LIFT_SLOPE
         );
@@ -447,10 +452,10 @@ fn derivative_fields(d: &StabilityDerivatives) -> Vec<(String, f64)> {
 }
 
 /// The reader's warnings on stderr.
-fn warn_of_the_file(file: &std::path::Path, geometry: &AvlGeometry) {
+fn warn_of_the_file(file: &Path, geometry: &AvlGeometry) {
     let name = file.display();
     for w in &geometry.warnings {
-        eprintln!("avl_case: warning: {name}: {w}");
+        eprintln!("morph avl: warning: {name}: {w}");
     }
 }
 
@@ -458,7 +463,7 @@ fn warn_of_the_file(file: &std::path::Path, geometry: &AvlGeometry) {
 fn warn(geometry: &AvlGeometry, warnings: &[ResolutionWarning]) {
     for w in warnings {
         let name = geometry.surfaces.get(w.surface).map_or("?", |s| s.wing.name.as_str());
-        eprintln!("avl_case: warning: {name:?}: {w}");
+        eprintln!("morph avl: warning: {name:?}: {w}");
     }
 }
 
@@ -474,8 +479,4 @@ fn json(fields: &[(String, f64)]) -> String {
         .map(|(k, v)| format!("\"{k}\": {}", if v.is_finite() { format!("{v}") } else { "null".into() }))
         .collect();
     format!("{{{}}}", body.join(", "))
-}
-
-fn main() -> ExitCode {
-    common::print_json("avl_case", run())
 }

@@ -1,8 +1,8 @@
-//! The whole chain on any aircraft file: its database over the grid of its morph parameters, its
+//! `morph study`: the whole chain on any aircraft file: its database over the grid of its morph parameters, its
 //! trim and modes at cruise in the default shape and at every corner of the morph space, and a
 //! flight through a default morph.
 //!
-//! `cargo run --release --example study -- --aircraft FILE [--out DIR] [--method vlm|panel]`
+//! `morph study --aircraft FILE [--out DIR] [--method vlm|panel]`
 //!
 //! Writes to `DIR` (default `target/study`):
 //! * `database.csv`: every coefficient at every grid node (`coefficient,<parameters>,value`);
@@ -14,17 +14,16 @@
 //!   default shape, every parameter moving from its default to the far end of its range between
 //!   t = 5 s and t = 15 s (smooth-step), flown open loop for 40 s.
 //!
-//! The file's schema is in `docs/aircraft-file.md`. Exit code 2 with a message on stderr for a bad
-//! file or a shape that cannot trim. Where the solver fails at some nodes (the panel method
+//! The file's schema is in `docs/aircraft-file.md`. A bad file or a default shape that cannot trim
+//! is an error (exit code 2 from `morph`). The summary of each shape's trim and modes goes to stdout,
+//! timings and the progress bar to stderr. Where the solver fails at some nodes (the panel method
 //! refusing a wake through a surface, a derivative outside its physical bounds), the nodes it did
 //! solve are written to `database_partial.csv` (`<parameters>,<coefficients>`, a row a node), each
 //! failure is named, and nothing further is computed; where the flight fails, the files before it
 //! stay written and the message says so.
 
-#[path = "common/mod.rs"]
-mod common;
-
-use common::{line_plot, output_folder, progress_bar, Series};
+use crate::{MethodArg, Result};
+use clap::Args;
 use morph_dynamics::control::level::level_flight;
 use morph_dynamics::control::trim::{trim, TrimBounds, TrimTarget};
 use morph_dynamics::dynamics::aero::TableAero;
@@ -34,65 +33,39 @@ use morph_dynamics::dynamics::scenario::{fly, Scenario};
 use morph_dynamics::dynamics::schedule::{Profile, Schedule};
 use morph_dynamics::geometry::definition::AircraftDefinition;
 use morph_dynamics::panel::flight::database::{self, DatabaseOptions, Method};
-use std::error::Error;
+use morph_report::{line_plot, progress_bar, Series};
 use std::fmt::Write as _;
-use std::path::Path;
-use std::process::ExitCode;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-type Result<T> = std::result::Result<T, Box<dyn Error>>;
-
-struct Arguments {
-    aircraft: String,
-    method: Method,
+/// `morph study`'s arguments.
+#[derive(Debug, Clone, Args)]
+#[command(about = "The whole chain on an aircraft file: database, trims and modes at every corner, a morph flight")]
+pub struct StudyArgs {
+    /// The aircraft file (JSON, docs/aircraft-file.md).
+    #[arg(long, value_name = "FILE")]
+    pub aircraft: PathBuf,
+    /// The folder the files are written to.
+    #[arg(long, short = 'o', value_name = "DIR", default_value = "target/study")]
+    pub out: PathBuf,
+    /// The solver of the database.
+    #[arg(long, value_enum, default_value_t = MethodArg::Vlm)]
+    pub method: MethodArg,
 }
 
-fn arguments() -> Result<Arguments> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let value = |flag: &str| args.iter().position(|a| a == flag).and_then(|i| args.get(i + 1)).cloned();
-    for (i, a) in args.iter().enumerate() {
-        let flag_value = i > 0 && matches!(args[i - 1].as_str(), "--aircraft" | "--out" | "--method");
-        if !flag_value && !matches!(a.as_str(), "--aircraft" | "--out" | "--method") {
-            return Err(
-                format!("unknown argument {a:?} (usage: --aircraft FILE [--out DIR] [--method vlm|panel])").into()
-            );
-        }
-    }
-    let aircraft = value("--aircraft").ok_or("--aircraft FILE is required")?;
-    let method = match value("--method").as_deref() {
-        None | Some("vlm") => Method::VortexLattice,
-        Some("panel") => Method::Panel,
-        Some(other) => return Err(format!("--method {other:?}: vlm or panel").into()),
-    };
-    Ok(Arguments { aircraft, method })
-}
-
-fn main() -> ExitCode {
-    match run() {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("study: {e}");
-            ExitCode::from(2)
-        }
-    }
-}
-
-fn run() -> Result<()> {
+/// Runs the study.
+pub fn run(args: &StudyArgs) -> Result<()> {
     let clock = Instant::now();
-    let args = arguments()?;
-    let text = std::fs::read_to_string(&args.aircraft).map_err(|e| format!("{}: {e}", args.aircraft))?;
-    let def = AircraftDefinition::from_json(&text).map_err(|e| format!("{}: {e}", args.aircraft))?;
-    for warning in def.warnings().map_err(|e| format!("{}: {e}", args.aircraft))? {
-        eprintln!("study: warning: {}: {warning}", args.aircraft);
-    }
-    let out = output_folder("study")?;
+    let def = crate::database::read_aircraft(&args.aircraft)?;
+    let out = args.out.clone();
+    std::fs::create_dir_all(&out)?;
     let names = def.parameter_names();
     println!("{}: {} morph parameters ({}), controls {:?}", def.name, names.len(), names.join(", "), def.controls());
 
     // 1. The database.
     let grid = database::grid(&def)?;
     let bar = progress_bar(grid.node_count() as u64, "database");
-    let options = DatabaseOptions::default().with_method(args.method);
+    let options = DatabaseOptions::default().with_method(args.method.into());
     let started = Instant::now();
     let rows = database::node_rows(&def, &grid.node_states(), &options, &|_, _| bar.inc(1));
     bar.finish_and_clear();
@@ -110,7 +83,7 @@ fn run() -> Result<()> {
     let rows = rows.into_iter().collect::<std::result::Result<Vec<_>, _>>()?;
     let shard = database::Shard { nodes: 0..grid.node_count(), rows };
     let tables = database::merge(&def, &grid, &[shard])?;
-    let solver = match args.method {
+    let solver = match Method::from(args.method) {
         Method::VortexLattice => "vortex lattice",
         Method::Panel => "source-doublet panel method (controls by the turned normals aft of each hinge)",
     };
@@ -123,7 +96,7 @@ fn run() -> Result<()> {
         def.reference
     );
     std::fs::write(out.join("database.csv"), tables.to_csv(&header))?;
-    println!("database: {} nodes in {:.2} s", grid.node_count(), started.elapsed().as_secs_f64());
+    eprintln!("database: {} nodes in {:.2} s", grid.node_count(), started.elapsed().as_secs_f64());
     let default_state = definition::morph_state(&def, &[])?;
     let aero = TableAero::new(tables.clone(), reference(&tables, &default_state)?, &definition::constants(&def)?)?;
 
@@ -211,7 +184,7 @@ fn run() -> Result<()> {
     let lowest = h.iter().fold(f64::INFINITY, |a, b| a.min(*b)) - def.cruise.altitude;
     let highest = h.iter().fold(f64::NEG_INFINITY, |a, b| a.max(*b)) - def.cruise.altitude;
     println!("default morph flown open loop for 40 s: altitude within {lowest:+.1} m and {highest:+.1} m of cruise");
-    println!("wrote {} in {:.1} s", out.display(), clock.elapsed().as_secs_f64());
+    eprintln!("wrote {} in {:.1} s", out.display(), clock.elapsed().as_secs_f64());
     Ok(())
 }
 
@@ -233,7 +206,7 @@ fn partial_database(
                 let values: Vec<String> = values.iter().map(|v| format!("{v:.9e}")).collect();
                 let _ = writeln!(csv, "{},{}", node.join(","), values.join(","));
             }
-            Err(e) => eprintln!("study: {e}"),
+            Err(e) => eprintln!("morph study: {e}"),
         }
     }
     std::fs::write(out.join("database_partial.csv"), csv)?;
@@ -298,7 +271,8 @@ fn plot_flight(out: &Path, def: &AircraftDefinition, h: &morph_dynamics::dynamic
             series("theta_rad", "theta (deg)", 180.0 / std::f64::consts::PI, 0.0),
         ],
         true,
-    )?;
+    )
+    .map_err(|e| crate::Error::Figure(e.to_string()))?;
     line_plot(
         &out.join("flight_lateral.png"),
         &format!("{}: lateral motion through the default morph", def.name),
@@ -311,6 +285,7 @@ fn plot_flight(out: &Path, def: &AircraftDefinition, h: &morph_dynamics::dynamic
             series("r_radps", "yaw rate (deg/s)", 180.0 / std::f64::consts::PI, 0.0),
         ],
         true,
-    )?;
+    )
+    .map_err(|e| crate::Error::Figure(e.to_string()))?;
     Ok(())
 }
