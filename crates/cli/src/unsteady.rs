@@ -193,7 +193,17 @@ pub fn run(args: &UnsteadyArgs) -> Result<()> {
     let options = UvlmOptions::new(a.speed).with_step(step);
     let mut wing = UnsteadyLattice::new(motion, reference, options).map_err(input)?;
     let start = Instant::now();
-    let history = wing.run_for(duration).map_err(input)?;
+    // run_for's steps, one at a time for the progress bar.
+    let count = wing.steps_until(duration).map_err(input)? as u64;
+    let bar = morph_report::progress_bar(count, "unsteady lattice");
+    let history = (0..count)
+        .map(|_| {
+            bar.inc(1);
+            wing.advance()
+        })
+        .collect::<std::result::Result<Vec<_>, _>>()
+        .map_err(input)?;
+    bar.finish_and_clear();
     let wall = start.elapsed();
 
     let mut csv = String::from("t_s,s_chords,alpha_deg,CL,CDi,Cm\n");

@@ -454,11 +454,17 @@ impl<M: Motion> UnsteadyLattice<M> {
 
     /// Advances until `duration` seconds have passed since the start, returning every step's loads.
     pub fn run_for(&mut self, duration: f64) -> Result<Vec<UnsteadyLoads>> {
+        let steps = self.steps_until(duration)?;
+        (0..steps).map(|_| self.advance()).collect()
+    }
+
+    /// How many steps [`Self::run_for`] takes to reach time `duration`: the steps from the last
+    /// one's time to the first at or past it.
+    pub fn steps_until(&self, duration: f64) -> Result<usize> {
         if !duration.is_finite() || duration < 0.0 {
             return Err(PanelError::Flow { name: "duration", value: duration, valid: "finite and not negative" });
         }
-        let steps = ((duration - self.time) / self.step - 1e-9).ceil().max(0.0) as usize;
-        (0..steps).map(|_| self.advance()).collect()
+        Ok(((duration - self.time) / self.step - 1e-9).ceil().max(0.0) as usize)
     }
 
     /// The surfaces' bound segments that carry force (every one but the trailing edge's, which
