@@ -8,6 +8,7 @@
 //! morph database --aircraft FILE [--method vlm|panel] [--shard I --of N] --out FILE
 //! morph merge SHARD... --out FILE
 //! morph unsteady --span B --chord C --alpha DEG --speed V --chordwise N --spanwise M [--motion …] --out FILE.csv
+//! morph polar --naca 2412 --re 1e6 [--ncrit 9] [--alpha-from -6 --alpha-to 12 --alpha-step 1] [--afile F.dat] --out FILE.csv
 //! ```
 //!
 //! Results go to stdout (or the files named by `--out`), warnings and progress bars to stderr (bars
@@ -23,6 +24,7 @@
 
 pub mod avl;
 pub mod database;
+pub mod polar;
 pub mod study;
 pub mod unsteady;
 
@@ -99,6 +101,8 @@ pub enum Command {
     Merge(database::MergeArgs),
     /// A rectangular wing in the unsteady vortex lattice: impulsive start, pitch or plunge.
     Unsteady(unsteady::UnsteadyArgs),
+    /// A section's polar: the panel method coupled with an integral boundary layer.
+    Polar(polar::PolarArgs),
 }
 
 impl Command {
@@ -110,6 +114,7 @@ impl Command {
             Command::Database(_) => "database",
             Command::Merge(_) => "merge",
             Command::Unsteady(_) => "unsteady",
+            Command::Polar(_) => "polar",
         }
     }
 
@@ -124,6 +129,7 @@ impl Command {
             Command::Database(a) => database::run(a),
             Command::Merge(a) => database::merge(a),
             Command::Unsteady(a) => unsteady::run(a),
+            Command::Polar(a) => polar::run(a),
         }
     }
 }
@@ -147,10 +153,15 @@ where
                 let _ = e.print();
                 return ExitCode::from(2);
             }
-            // clap's first line, without its "error: " (the usage and tip are what --help says).
+            // clap's message up to its usage, in one line, without its "error: " (the usage and
+            // tip are what --help says).
             let text = e.render().to_string();
-            let first = text.lines().next().unwrap_or("bad arguments");
-            eprintln!("morph: {} (see --help)", first.trim_start_matches("error: "));
+            let message: Vec<&str> = text
+                .lines()
+                .take_while(|l| !l.is_empty() && !l.starts_with("Usage:"))
+                .map(|l| l.trim().trim_start_matches("error: "))
+                .collect();
+            eprintln!("morph: {} (see --help)", message.join(" "));
             return ExitCode::from(2);
         }
     };

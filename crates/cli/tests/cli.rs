@@ -46,6 +46,9 @@ fn bad_input_exits_with_code_two_and_one_line() {
         vec!["database", "--aircraft", "missing.json", "--out", "x.csv"],
         vec!["merge", plane.as_str(), "--out", "x.csv"],
         vec!["unsteady", "--span", "8", "--chord", "1", "--alpha", "5", "--speed", "10", "--chordwise", "0"],
+        vec!["polar", "--naca", "2412", "--re", "nan", "--out", "x.csv"],
+        vec!["polar", "--naca", "24x2", "--re", "1e6", "--out", "x.csv"],
+        vec!["polar", "--re", "1e6", "--out", "x.csv"],
         vec!["nonsense"],
     ] {
         let out = morph(&args);
@@ -55,7 +58,7 @@ fn bad_input_exits_with_code_two_and_one_line() {
         assert!(stderr.starts_with("morph"), "{stderr}");
         assert!(out.stdout.is_empty(), "{args:?}");
     }
-    for sub in ["avl", "study", "database", "merge", "unsteady"] {
+    for sub in ["avl", "study", "database", "merge", "unsteady", "polar"] {
         let out = morph(&[sub, "--help"]);
         assert!(out.status.success() && !out.stdout.is_empty(), "{sub} --help");
     }
@@ -137,4 +140,30 @@ fn the_documented_header_is_the_written_one() {
     let row = written.lines().nth(7).unwrap();
     let start: String = row.split(',').take(6).collect::<Vec<_>>().join(",");
     assert!(docs.contains(&start), "docs/cluster.md lacks the row {start:?}");
+}
+
+/// `morph polar` writes the documented columns, one row an angle, valid in the attached range.
+#[test]
+fn polar_writes_its_csv() {
+    let out_file = scratch("polar").join("polar.csv");
+    let out = morph(&[
+        "polar",
+        "--naca",
+        "2412",
+        "--re",
+        "1e6",
+        "--alpha-from",
+        "-2",
+        "--alpha-to",
+        "4",
+        "--out",
+        &out_file.display().to_string(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let csv = std::fs::read_to_string(&out_file).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("alpha_deg,cl,cd,cm,x_tr_upper,x_tr_lower,valid"));
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 7);
+    assert!(rows.iter().all(|r| r.len() == 7 && r[6] == "true"));
 }

@@ -10,6 +10,10 @@ pub enum PanelError {
     /// The geometry could not be built or panelled.
     #[error(transparent)]
     Geometry(#[from] GeometryError),
+    /// A section that the 2-D solver cannot solve (too few panels, coincident points, a
+    /// Reynolds number or transition criterion out of range).
+    #[error("section: {0}")]
+    Section(String),
     /// A database shard or grid that does not fit the definition or the other shards.
     #[error("database: {0}")]
     Database(String),

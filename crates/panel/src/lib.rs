@@ -42,6 +42,7 @@ pub mod linear;
 pub mod loads;
 pub mod panel_influence;
 pub mod resolution;
+pub mod section;
 pub mod source_doublet;
 pub mod surface_motion;
 pub mod unsteady;
