@@ -42,6 +42,7 @@ __all__ = [
     "lqr",
     "merge_shards",
     "place",
+    "section_polar",
 ]
 
 __version__: str = _native.__version__
@@ -55,6 +56,34 @@ def avl_case(path: Union[str, os.PathLike], alpha: float = 0.0, beta: float = 0.
     ``"panel"``): the dict of ``morph avl FILE --alpha A --beta B --method M``'s JSON, with exactly
     its keys (AVL's names) and units (per radian; undefined quantities ``None``)."""
     return json.loads(_native.avl_case_json(os.fspath(path), float(alpha), float(beta), method))
+
+
+def section_polar(
+    naca: Optional[str] = None,
+    afile: Optional[Union[str, os.PathLike]] = None,
+    re: float = 1e6,
+    alpha_deg: Sequence[float] = tuple(range(-6, 13)),
+    ncrit: float = 9.0,
+) -> Dict[str, np.ndarray]:
+    """A section's polar from the panel method coupled with an integral boundary layer
+    (``morph polar``): the NACA 4-digit ``naca`` or the coordinate file ``afile`` at Reynolds
+    number ``re``, transition criterion ``ncrit``, at the angles ``alpha_deg`` (degrees). Returns
+    the columns ``alpha_deg``, ``cl``, ``cd``, ``cm``, ``x_tr_upper``, ``x_tr_lower`` and ``valid``
+    (false where the layer separates ahead of the trailing edge or the coupling does not
+    converge: the numbers there are not to be used)."""
+    dat = None
+    if afile is not None:
+        try:
+            with open(afile, encoding="utf-8") as f:
+                dat = f.read()
+        except OSError as e:
+            raise MorphError(f"{os.fspath(afile)}: {e.strerror}") from e
+    alphas = [np.radians(float(a)) for a in alpha_deg]
+    columns = _native.section_polar(naca, dat, float(re), float(ncrit), alphas)
+    names = ["alpha_deg", "cl", "cd", "cm", "x_tr_upper", "x_tr_lower", "valid"]
+    out = {name: np.array(c) for name, c in zip(names, columns)}
+    out["alpha_deg"] = np.degrees(out["alpha_deg"])
+    return out
 
 
 def merge_shards(texts: Sequence[str]) -> str:

@@ -61,6 +61,43 @@ fn avl_case_json(py: Python<'_>, path: &str, alpha: f64, beta: f64, method: &str
     py.detach(|| morph_cli::avl::case(&args)).map_err(err)
 }
 
+/// A section's polar at `alphas` (rad): the NACA 4-digit `naca` or the coordinate file text
+/// `dat`, at Reynolds number `re` and transition criterion `ncrit`. Returns the columns alpha
+/// (rad), cl, cd, cm, x_tr_upper, x_tr_lower and valid.
+#[pyfunction]
+#[allow(clippy::type_complexity)]
+fn section_polar(
+    py: Python<'_>,
+    naca: Option<&str>,
+    dat: Option<&str>,
+    re: f64,
+    ncrit: f64,
+    alphas: Vec<f64>,
+) -> PyResult<(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<bool>)> {
+    use morph_dynamics::geometry::{Airfoil, CoordinateAirfoil, Naca4};
+    use morph_dynamics::panel::section::{Section, SectionOptions};
+    let airfoil = match (naca, dat) {
+        (Some(code), None) => Airfoil::Naca4(Naca4::parse(code).map_err(err)?),
+        (None, Some(text)) => Airfoil::Coordinates(CoordinateAirfoil::parse_dat(text).map_err(err)?),
+        _ => return Err(err("give naca or a coordinate file, not both")),
+    };
+    if let Some(a) = alphas.iter().find(|a| !(a.is_finite() && a.abs() < std::f64::consts::FRAC_PI_2)) {
+        return Err(err(format!("angle of attack {a} rad: finite and within ±90°")));
+    }
+    let section = Section::new(&airfoil, SectionOptions::at_reynolds(re).with_ncrit(ncrit)).map_err(err)?;
+    let polar = py.detach(|| section.sweep(&alphas));
+    let column = |f: fn(&morph_dynamics::panel::section::PolarPoint) -> f64| polar.points.iter().map(f).collect();
+    Ok((
+        column(|p| p.alpha),
+        column(|p| p.cl),
+        column(|p| p.cd),
+        column(|p| p.cm),
+        column(|p| p.x_transition_upper),
+        column(|p| p.x_transition_lower),
+        polar.points.iter().map(|p| p.valid).collect(),
+    ))
+}
+
 /// The whole database file merged from shard files' texts.
 #[pyfunction]
 fn merge_shards(py: Python<'_>, texts: Vec<String>) -> PyResult<String> {
@@ -422,6 +459,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Trim>()?;
     m.add_function(wrap_pyfunction!(avl_case_json, m)?)?;
     m.add_function(wrap_pyfunction!(merge_shards, m)?)?;
+    m.add_function(wrap_pyfunction!(section_polar, m)?)?;
     m.add_function(wrap_pyfunction!(lqr, m)?)?;
     m.add_function(wrap_pyfunction!(place, m)?)?;
     let states: Vec<&str> = morph_dynamics::control::level::STATES.to_vec();
