@@ -12,7 +12,7 @@
 //! that the shards are of one aircraft definition, grid and solver and together hold every node
 //! once, and writes the file that one `morph database` without `--shard` writes, byte for byte.
 
-use crate::{MethodArg, Result};
+use crate::{write, MethodArg, Result};
 use clap::Args;
 use morph_dynamics::geometry::definition::AircraftDefinition;
 use morph_dynamics::panel::flight::database::DatabaseOptions;
@@ -62,14 +62,6 @@ pub fn read_aircraft(path: &Path) -> Result<AircraftDefinition> {
         eprintln!("morph: warning: {file}: {warning}");
     }
     Ok(def)
-}
-
-/// Writes `text` to `path`, making its folder.
-pub(crate) fn write(path: &Path, text: &str) -> Result<()> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    }
-    std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()).into())
 }
 
 /// Builds the database (or the shard) and writes its file.

@@ -74,6 +74,52 @@ impl From<&str> for Error {
 /// The commands' result.
 pub type Result<T> = std::result::Result<T, Error>;
 
+/// Writes `text` to `path`, making its folder.
+pub(crate) fn write(path: &std::path::Path, text: &str) -> Result<()> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()).into())
+}
+
+/// `--format csv|json` of a command whose output is a table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum Format {
+    /// A header line of column names, then a line a row.
+    #[default]
+    Csv,
+    /// An array of objects, one a row, keyed by the column names.
+    Json,
+}
+
+impl Format {
+    /// `csv` (a header line, then rows) in this format: unchanged as CSV; as JSON, numbers where
+    /// a cell reads as a finite one, `true`/`false`, `null` for a non-finite number, else a string.
+    pub fn render(self, csv: &str) -> String {
+        if self == Format::Csv {
+            return csv.to_string();
+        }
+        let mut lines = csv.lines();
+        let names: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+        let cell = |c: &str| match c {
+            "true" | "false" => c.to_string(),
+            _ => match c.parse::<f64>() {
+                Ok(v) if v.is_finite() => c.to_string(),
+                Ok(_) => "null".to_string(),
+                Err(_) => format!("{c:?}"),
+            },
+        };
+        let rows: Vec<String> = lines
+            .map(|l| {
+                let fields: Vec<String> =
+                    names.iter().zip(l.split(',')).map(|(n, c)| format!("{n:?}: {}", cell(c))).collect();
+                format!("{{{}}}", fields.join(", "))
+            })
+            .collect();
+        format!("[{}]\n", rows.join(",\n "))
+    }
+}
+
 /// A library error as a command's.
 pub(crate) fn input(e: impl std::fmt::Display) -> Error {
     Error::Input(e.to_string())

@@ -6,6 +6,8 @@
 //! morph polar --afile FILE.dat --re 1e6 … --out FILE.csv
 //! ```
 //!
+//! `--format json` writes the same rows as an array of objects.
+//!
 //! The CSV has `alpha_deg,cl,cd,cm,x_tr_upper,x_tr_lower,valid`: c_m about the quarter chord,
 //! positive nose up; the transition points as fractions of the chord (1: laminar to the trailing
 //! edge); `valid` false where the layer separates ahead of the trailing edge or the coupling does
@@ -45,9 +47,12 @@ pub struct PolarArgs {
     /// Step, degrees.
     #[arg(long, value_name = "DEG", default_value_t = 1.0)]
     pub alpha_step: f64,
-    /// The CSV file written.
+    /// The file written.
     #[arg(long, short = 'o', value_name = "FILE.csv")]
     pub out: PathBuf,
+    /// The file's format.
+    #[arg(long, value_enum, default_value_t = crate::Format::Csv)]
+    pub format: crate::Format,
 }
 
 /// The angles from `from` to `to` by `step` (degrees), both ends included.
@@ -82,5 +87,5 @@ pub fn run(args: &PolarArgs) -> Result<()> {
     let options = SectionOptions::at_reynolds(args.re).with_ncrit(args.ncrit);
     let section = Section::new(&airfoil, options).map_err(input)?;
     let radians: Vec<f64> = alphas.iter().map(|a| a.to_radians()).collect();
-    crate::database::write(&args.out, &section.sweep(&radians).to_csv())
+    crate::write(&args.out, &args.format.render(&section.sweep(&radians).to_csv()))
 }

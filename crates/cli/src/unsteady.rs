@@ -85,9 +85,12 @@ pub struct UnsteadyArgs {
     /// The pitch axis, chords aft of the leading edge.
     #[arg(long = "pivot-chords", value_name = "X", default_value_t = 0.25, allow_negative_numbers = true)]
     pub pivot: f64,
-    /// The CSV file written.
+    /// The file written.
     #[arg(long, short = 'o', value_name = "FILE.csv")]
     pub out: PathBuf,
+    /// The file's format (`json`: an array of objects, one a step).
+    #[arg(long, value_enum, default_value_t = crate::Format::Csv)]
+    pub format: crate::Format,
 }
 
 /// The arguments checked, α in radians.
@@ -221,7 +224,7 @@ pub fn run(args: &UnsteadyArgs) -> Result<()> {
             c.pitch
         );
     }
-    crate::database::write(&a.out, &csv)?;
+    crate::write(&a.out, &a.format.render(&csv))?;
     eprintln!(
         "{} steps in {:.3} s wall time; {} rings, {} wake rings; wrote {}",
         history.len(),

@@ -167,3 +167,41 @@ fn polar_writes_its_csv() {
     assert_eq!(rows.len(), 7);
     assert!(rows.iter().all(|r| r.len() == 7 && r[6] == "true"));
 }
+
+/// `--format json` writes the CSV's rows as objects keyed by its columns, the same numbers.
+#[test]
+fn tabular_output_as_json() {
+    let dir = scratch("json");
+    let (csv, json) = (dir.join("p.csv"), dir.join("p.json"));
+    for (path, format) in [(&csv, "csv"), (&json, "json")] {
+        let out = morph(&[
+            "polar",
+            "--naca",
+            "0012",
+            "--re",
+            "3e6",
+            "--alpha-from",
+            "0",
+            "--alpha-to",
+            "2",
+            "--format",
+            format,
+            "-o",
+            &path.display().to_string(),
+        ]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    }
+    let rows: Vec<serde_json::Value> = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(rows.len(), lines.len() - 1);
+    let names: Vec<&str> = lines[0].split(',').collect();
+    for (row, line) in rows.iter().zip(&lines[1..]) {
+        for (name, cell) in names.iter().zip(line.split(',')) {
+            match cell {
+                "true" | "false" => assert_eq!(row[name].as_bool(), Some(cell == "true")),
+                _ => assert_eq!(row[name].as_f64(), cell.parse::<f64>().ok(), "{name}"),
+            }
+        }
+    }
+}

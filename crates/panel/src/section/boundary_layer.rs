@@ -79,6 +79,15 @@ impl Layer {
         out
     }
 
+    /// The displacement thickness at the last station (as [`Self::displacement`] gives it).
+    pub fn trailing_displacement(&self) -> f64 {
+        match (self.theta.last(), self.h.last()) {
+            (Some(t), Some(h)) if self.turbulent_from.is_some() => (t * h).max(self.laminar_displacement_at_transition),
+            (Some(t), Some(h)) => t * h,
+            _ => 0.0,
+        }
+    }
+
     /// Squire & Young's drag of this side from its last station.
     pub fn squire_young(&self, ue_te: f64) -> f64 {
         match (self.theta.last(), self.h.last()) {

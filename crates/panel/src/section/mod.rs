@@ -243,9 +243,7 @@ impl Section {
                     forced = Some([mean(0), mean(1)]);
                 }
             }
-            let at_te = |layer: &Layer| {
-                (layer.theta.last().copied().unwrap_or(0.0), layer.displacement().last().copied().unwrap_or(0.0))
-            };
+            let at_te = |layer: &Layer| (layer.theta.last().copied().unwrap_or(0.0), layer.trailing_displacement());
             let ((tu, du), (tl, dl)) = (at_te(&upper), at_te(&lower));
             let (wake_theta, wake_h) = boundary_layer::march_wake(&wake.distance, &flow.wake_speed, tu + tl, du + dl);
             let target = self.transpiration(&split, &upper, &lower);
