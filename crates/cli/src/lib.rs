@@ -104,7 +104,8 @@ impl Format {
         let cell = |c: &str| match c {
             "true" | "false" => c.to_string(),
             _ => match c.parse::<f64>() {
-                Ok(v) if v.is_finite() => c.to_string(),
+                // Re-written in Rust's shortest round-trip form, which is always a JSON number.
+                Ok(v) if v.is_finite() => format!("{v:?}"),
                 Ok(_) => "null".to_string(),
                 Err(_) => format!("{c:?}"),
             },
