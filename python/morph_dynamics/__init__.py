@@ -258,8 +258,11 @@ class Aircraft:
     def database(self, method: str = "vlm", progress: Union[bool, Progress] = True) -> Database:
         """The coefficient database over the morph grid by ``method`` (``"vlm"`` or ``"panel"``),
         solved in parallel; later trims and flights use it. ``progress``: ``True`` for a count on
-        stderr, ``False`` for none, or a callable ``progress(done, total)``."""
-        report = _stderr_progress("database") if progress is True else (progress or None)
+        stderr when it is a terminal or a notebook's, ``False`` for none, or a callable
+        ``progress(done, total)``."""
+        # A count on stderr where someone watches it: a terminal or a notebook, not a log.
+        watched = sys.stderr.isatty() or "ipykernel" in sys.modules
+        report = (_stderr_progress("database") if watched else None) if progress is True else (progress or None)
         axes, coefficients = self._native.database(method, report)
         return Database(dict(axes), dict(coefficients))
 
