@@ -4,7 +4,7 @@
 
 use morph_cli::avl::AvlArgs;
 use morph_dynamics::control::feedback::StateFeedback;
-use morph_dynamics::control::level::{level_flight, modes_about, LevelFlight};
+use morph_dynamics::control::level::{level_flight, LevelFlight};
 use morph_dynamics::control::lqr::lqr as lqr_design;
 use morph_dynamics::control::place::{place as place_poles, Method as PlaceMethod};
 use morph_dynamics::control::trim::{TrimBounds, TrimTarget};
@@ -32,12 +32,13 @@ fn err(e: impl std::fmt::Display) -> PyErr {
     MorphError::new_err(e.to_string())
 }
 
+/// `"vlm"` or `"panel"`, as the command line's `--method` takes it.
+fn method_arg(name: &str) -> PyResult<morph_cli::MethodArg> {
+    name.parse().map_err(err)
+}
+
 fn method(name: &str) -> PyResult<Method> {
-    match name {
-        "vlm" => Ok(Method::VortexLattice),
-        "panel" => Ok(Method::Panel),
-        other => Err(err(format!("method {other:?}: \"vlm\" or \"panel\""))),
-    }
+    method_arg(name).map(Method::from)
 }
 
 fn matrix(a: &PyReadonlyArray2<'_, f64>) -> DMatrix<f64> {
@@ -52,12 +53,7 @@ fn array2<'py>(py: Python<'py>, m: &DMatrix<f64>) -> Bound<'py, PyArray2<f64>> {
 /// `morph avl`'s JSON of an AVL file at α and β (degrees) by `method` ("vlm" or "panel").
 #[pyfunction]
 fn avl_case_json(py: Python<'_>, path: &str, alpha: f64, beta: f64, method: &str) -> PyResult<String> {
-    let method = match method {
-        "vlm" => morph_cli::MethodArg::Vlm,
-        "panel" => morph_cli::MethodArg::Panel,
-        other => return Err(err(format!("method {other:?}: \"vlm\" or \"panel\""))),
-    };
-    let args = AvlArgs { alpha, beta, method, ..AvlArgs::file(path) };
+    let args = AvlArgs { alpha, beta, method: method_arg(method)?, ..AvlArgs::file(path) };
     py.detach(|| morph_cli::avl::case(&args)).map_err(err)
 }
 
@@ -344,39 +340,35 @@ impl Aircraft {
         Ok(Trim { morph, speed, altitude, flight })
     }
 
-    /// The linear model about a trim: `(A, B, states, inputs)`.
+    /// The linear model about a trim (the one its trim made): `(A, B, states, inputs)`.
     #[allow(clippy::type_complexity)]
     fn linearize<'py>(
         &self,
         py: Python<'py>,
         trim: &Trim,
-    ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Vec<String>, Vec<String>)> {
-        let aircraft = self.flight_at(py, &trim.morph)?;
-        let t = &trim.flight.trim;
-        let (model, _) = modes_about(&aircraft, &t.state, &t.controls, 0.0, None).map_err(err)?;
-        Ok((array2(py, &model.a), array2(py, &model.b), model.states, model.inputs))
+    ) -> (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Vec<String>, Vec<String>) {
+        let model = &trim.flight.state_space;
+        (array2(py, &model.a), array2(py, &model.b), model.states.clone(), model.inputs.clone())
     }
 
     /// The modes about a trim: `(name, eigenvalue, natural frequency, damping ratio, period,
     /// time to half or double)` each, both members of a complex pair.
     #[allow(clippy::type_complexity)]
-    fn modes(
-        &self,
-        py: Python<'_>,
-        trim: &Trim,
-    ) -> PyResult<Vec<(String, Complex<f64>, f64, f64, Option<f64>, Option<f64>)>> {
-        let aircraft = self.flight_at(py, &trim.morph)?;
-        let t = &trim.flight.trim;
-        let (_, modes) = modes_about(&aircraft, &t.state, &t.controls, 0.0, None).map_err(err)?;
+    fn modes(&self, trim: &Trim) -> Vec<(String, Complex<f64>, f64, f64, Option<f64>, Option<f64>)> {
         let mut out = Vec::new();
-        for m in modes {
-            let e = m.eigenvalue;
-            for z in if e.im != 0.0 { vec![e, e.conj()] } else { vec![e] } {
-                let name = m.kind.name().to_string();
-                out.push((name, z, m.natural_frequency, m.damping_ratio, m.period, m.time_to_half_or_double));
+        for m in &trim.flight.modes {
+            for z in m.roots() {
+                out.push((
+                    m.kind.name().to_string(),
+                    z,
+                    m.natural_frequency,
+                    m.damping_ratio,
+                    m.period,
+                    m.time_to_half_or_double,
+                ));
             }
         }
-        Ok(out)
+        out
     }
 
     /// Flies `duration` s from `trim` with the morph `schedule` (per parameter: `(name, profile,

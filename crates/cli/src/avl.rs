@@ -339,9 +339,7 @@ fn mode_entries(modes: &[morph_dynamics::control::modes::Mode]) -> String {
     for m in modes {
         // The contract names a root at the origin `real` too.
         let name = if m.kind == ModeKind::Neutral { "real" } else { m.kind.name() };
-        let e = m.eigenvalue;
-        let members = if e.im != 0.0 { vec![e, e.conj()] } else { vec![e] };
-        for z in members {
+        for z in m.roots() {
             entries.push(format!("{{\"name\": \"{name}\", \"re\": {}, \"im\": {}}}", z.re, z.im));
         }
     }

@@ -231,6 +231,15 @@ pub enum MethodArg {
     Panel,
 }
 
+impl std::str::FromStr for MethodArg {
+    type Err = Error;
+    /// `vlm` or `panel`, as `--method` takes it.
+    fn from_str(name: &str) -> Result<Self> {
+        <Self as clap::ValueEnum>::from_str(name, false)
+            .map_err(|_| Error::Input(format!("method {name:?}: \"vlm\" or \"panel\"")))
+    }
+}
+
 impl From<MethodArg> for morph_dynamics::panel::flight::database::Method {
     fn from(m: MethodArg) -> Self {
         match m {

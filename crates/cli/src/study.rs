@@ -141,8 +141,7 @@ pub fn run(args: &StudyArgs) -> Result<()> {
             .collect();
         println!("{label:>12}: alpha {alpha:.2} deg, elevator {elevator:.2} deg; {}", summary.join(", "));
         for m in modes {
-            let e = m.eigenvalue;
-            for z in if e.im != 0.0 { vec![e, e.conj()] } else { vec![e] } {
+            for z in m.roots() {
                 let _ = writeln!(
                     modes_csv,
                     "{label},{},{},{:.6},{:.6},{:.6},{:.6}",
@@ -196,8 +195,7 @@ fn partial_database(
     rows: &[std::result::Result<Vec<f64>, morph_dynamics::panel::PanelError>],
     out: &Path,
 ) -> Result<()> {
-    let named = morph_dynamics::dynamics::table::CoefficientTables::new(grid.clone()).with_controls(def.controls())?;
-    let keys: Vec<String> = database::keys(def).iter().map(|k| named.name(k)).collect();
+    let keys = database::key_names(def, grid)?;
     let mut csv = format!("{},{}\n", def.parameter_names().join(","), keys.join(","));
     for (state, row) in grid.node_states().iter().zip(rows) {
         match row {

@@ -68,6 +68,19 @@ pub struct Mode {
     pub kind: ModeKind,
 }
 
+impl Mode {
+    /// Its roots: the eigenvalue, and for a complex pair (stored once, imaginary part positive)
+    /// its conjugate too.
+    pub fn roots(&self) -> Vec<Complex<f64>> {
+        let e = self.eigenvalue;
+        if e.im != 0.0 {
+            vec![e, e.conj()]
+        } else {
+            vec![e]
+        }
+    }
+}
+
 impl std::fmt::Display for Mode {
     /// `short_period: -16.720 ± 15.046i /s (wn 22.49 rad/s, zeta 0.743)` for a pair,
     /// `roll: -18.228 /s (half in 0.038 s)` for a real root (`doubles in` where it grows).

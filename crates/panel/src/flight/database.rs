@@ -113,6 +113,12 @@ pub fn keys(definition: &AircraftDefinition) -> Vec<Coefficient> {
     keys
 }
 
+/// The names of [`keys`], as the tables name them (`CL0`, `Cm_alpha`, `Cl_delta_aileron`, …).
+pub fn key_names(definition: &AircraftDefinition, grid: &Grid) -> Result<Vec<String>> {
+    let named = CoefficientTables::new(grid.clone()).with_controls(definition.controls())?;
+    Ok(keys(definition).iter().map(|k| named.name(k)).collect())
+}
+
 fn of(c: &Coefficients, load: Load) -> f64 {
     c.values()[load.index()]
 }

@@ -102,8 +102,7 @@ impl ShardFile {
         if shard.nodes.end > total || shard.rows.len() != shard.nodes.len() {
             return Err(bad(format!("a shard of nodes {:?} for a grid of {total}", shard.nodes)));
         }
-        let named = CoefficientTables::new(grid.clone()).with_controls(definition.controls())?;
-        let keys: Vec<String> = database::keys(definition).iter().map(|k| named.name(k)).collect();
+        let keys = database::key_names(definition, grid)?;
         if shard.rows.iter().any(|r| r.len() != keys.len()) {
             return Err(bad(format!("a shard's rows need {} coefficients", keys.len())));
         }

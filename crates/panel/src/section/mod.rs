@@ -469,3 +469,24 @@ impl PolarCache {
         self.len() == 0
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use morph_geometry::Naca4;
+
+    /// The cache solves a shape once: the same polar comes back shared, another Reynolds number
+    /// is another entry.
+    #[test]
+    fn the_cache_solves_each_polar_once() {
+        let cache = PolarCache::new();
+        let airfoil = Airfoil::Naca4(Naca4::parse("2412").unwrap());
+        let alphas = [0.0, 0.05];
+        let a = cache.polar(&airfoil, SectionOptions::at_reynolds(1e6), &alphas).unwrap();
+        let b = cache.polar(&airfoil, SectionOptions::at_reynolds(1e6), &alphas).unwrap();
+        assert!(Arc::ptr_eq(&a, &b));
+        cache.polar(&airfoil, SectionOptions::at_reynolds(2e6), &alphas).unwrap();
+        assert_eq!(cache.len(), 2);
+        assert_eq!(a.points.len(), 2);
+    }
+}
