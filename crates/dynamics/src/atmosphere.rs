@@ -13,6 +13,8 @@ pub struct Air {
     pub density: f64,
     /// Speed of sound, m/s.
     pub speed_of_sound: f64,
+    /// Dynamic viscosity, Pa·s (Sutherland's law, $\mu = 1.458\times10^{-6}\,T^{3/2}/(T + 110.4)$).
+    pub viscosity: f64,
 }
 
 const T0: f64 = 288.15;
@@ -43,6 +45,7 @@ pub fn isa(altitude: f64) -> Result<Air> {
         pressure,
         density: pressure / (R * temperature),
         speed_of_sound: (GAMMA * R * temperature).sqrt(),
+        viscosity: 1.458e-6 * temperature.powf(1.5) / (temperature + 110.4),
     })
 }
 
@@ -58,6 +61,9 @@ mod tests {
         assert_relative_eq!(isa(11_000.0).unwrap().density, 0.36391, max_relative = 1e-3);
         assert_relative_eq!(isa(20_000.0).unwrap().density, 0.08803, max_relative = 2e-3);
         assert_relative_eq!(isa(0.0).unwrap().speed_of_sound, 340.294, max_relative = 1e-4);
+        // ISA tables: 1.7894e-5 Pa·s at sea level, 1.4216e-5 at 11 km.
+        assert_relative_eq!(isa(0.0).unwrap().viscosity, 1.7894e-5, max_relative = 1e-4);
+        assert_relative_eq!(isa(11_000.0).unwrap().viscosity, 1.4216e-5, max_relative = 1e-3);
         assert!(isa(f64::NAN).is_err() && isa(30_000.0).is_err());
     }
 }

@@ -20,7 +20,7 @@ use crate::body::{BodyShape, SlenderBody};
 use crate::error::{GeometryError, Result};
 use crate::lattice::{Lattice, VortexPlacement};
 use crate::naca::Naca4;
-use crate::polar::Cdcl;
+use crate::polar::{Cdcl, SectionPolar};
 use crate::spacing::Spacing;
 use crate::surface::{LiftingSurface, Reference, Spanwise};
 use crate::wing::{Layout, Section, SectionControl, Wing};
@@ -586,7 +586,7 @@ impl SurfaceBlock {
             .sections
             .into_iter()
             .zip(self.options.claf.iter().zip(&self.options.cdcl))
-            .map(|((s, _), (claf, cdcl))| Section { claf: *claf, polar: cdcl.and_then(Cdcl::from_points), ..s })
+            .map(|((s, _), (claf, cdcl))| Section { claf: *claf, polar: cdcl.and_then(Cdcl::from_points).map(SectionPolar::Typed), ..s })
             .collect();
         let layout = if self.duplicate { Layout::Mirrored } else { Layout::Single };
         if self.duplicate && sections.iter().any(|s| s.leading_edge.y < -1e-12) {

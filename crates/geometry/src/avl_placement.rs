@@ -9,7 +9,7 @@
 
 use crate::error::{GeometryError, Result};
 use crate::lattice::{ControlPanel, LatticePanel};
-use crate::polar::Cdcl;
+use crate::polar::StripPolar;
 use crate::spacing::{avl_chordwise, avl_control_points, avl_spanwise, ChordwisePoints};
 use crate::surface::{section_breaks, LiftingSurface, Spanwise};
 use crate::wing::{spanwise_distance, Section, SectionControl};
@@ -31,7 +31,7 @@ pub(crate) struct AvlStrip {
     /// Fraction across the strip, from edge 1, of the control station.
     pub station: f64,
     /// The drag polar at the control station.
-    pub polar: Option<Cdcl>,
+    pub polar: Option<StripPolar>,
 }
 
 /// The strips of one chain of sections, in the chain's order (AVL's `MAKESURF`).
@@ -168,7 +168,7 @@ fn strip_of(
             }
         }
     }
-    let polar = Cdcl::between(a.polar.as_ref(), b.polar.as_ref(), fc);
+    let polar = StripPolar::between(a.polar.as_ref(), b.polar.as_ref(), fc);
     AvlStrip { panels, controls, leading_edge: lec, chord: cc, width, station: (fc - f1) / (f2 - f1), polar }
 }
 

@@ -27,7 +27,7 @@
 use crate::airfoil::Airfoil;
 use crate::error::{GeometryError, Result};
 use crate::morph::MorphParameters;
-use crate::polar::Cdcl;
+use crate::polar::{Cdcl, SectionPolar};
 use crate::spacing::Spacing;
 use crate::surface::{Aircraft, LiftingSurface, Reference};
 use crate::wing::{Layout, Section, SectionControl, Wing};
@@ -292,12 +292,12 @@ pub struct SurfaceDefinition {
     /// section), and the lattice, database and panel method see the asymmetric shape whole.
     #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
     pub left: Option<ShapeDefinition>,
-    /// A typed section polar for every section, as AVL's `CDCL` takes it: $c_l$ and $c_d$ at the
-    /// point before negative stall, at minimum drag and before positive stall ([`Cdcl`]). The
-    /// lattice then gives each strip its viscous drag at its own lift coefficient, in the loads and
-    /// the database; the flight model's `cd0` is added on top of it, so give one or the other.
+    /// The sections' drag polar ([`PolarModel`]): typed as AVL's `CDCL`, or computed by the
+    /// section solver. The lattice then gives each strip its viscous drag at its own lift
+    /// coefficient (and Reynolds number), in the loads and the database; the flight model's `cd0`
+    /// is added on top of it, so let `cd0` hold only what no surface's polar does (a fuselage).
     #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
-    pub polar: Option<[f64; 6]>,
+    pub polar: Option<PolarModel>,
     /// A fold: the part of each half outboard of a span station turned rigidly about a hinge line
     /// (a folding tip, a gull wing), so that the folded panel keeps its length. `shape.dihedral`
     /// is the projected-span dihedral of the whole half and stays as it is.
@@ -309,6 +309,64 @@ pub struct SurfaceDefinition {
     /// dihedral are then the inboard panel's, its root and tip chords the ends'.
     #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Vec::is_empty"))]
     pub cranks: Vec<CrankDefinition>,
+}
+
+/// A surface's section polar model. In a file, six numbers for a typed polar, or
+/// `{"computed": {"ncrit": 9, "reynolds": [1e5, 3e5, 1e6]}}` (both fields optional).
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(untagged))]
+pub enum PolarModel {
+    /// AVL's `CDCL`: $c_l$ and $c_d$ at the point before negative stall, at minimum drag and before
+    /// positive stall ([`Cdcl`]), the same at every Reynolds number.
+    Typed([f64; 6]),
+    /// Computed from the surface's section at each shape by a 2-D viscous section solver (the
+    /// panel crate's `section` module), tabulated over Reynolds number ([`crate::PolarTable`]).
+    /// The geometry leaves these sections without a polar; the solver's side attaches the table.
+    Computed {
+        /// The solver's settings.
+        computed: ComputedPolar,
+    },
+}
+
+/// The settings of a computed section polar ([`PolarModel::Computed`]).
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct ComputedPolar {
+    /// The e^N transition criterion's critical amplification.
+    #[cfg_attr(feature = "serde", serde(default = "ComputedPolar::default_ncrit"))]
+    pub ncrit: f64,
+    /// The chord Reynolds numbers to tabulate at, increasing; empty for the default set
+    /// ([`ComputedPolar::reynolds_at`]).
+    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Vec::is_empty"))]
+    pub reynolds: Vec<f64>,
+}
+
+impl Default for ComputedPolar {
+    fn default() -> Self {
+        Self { ncrit: Self::default_ncrit(), reynolds: Vec::new() }
+    }
+}
+
+impl ComputedPolar {
+    /// Free-flight turbulence, XFoil's default.
+    fn default_ncrit() -> f64 {
+        9.0
+    }
+
+    /// The Reynolds numbers to tabulate at for a surface whose chords reach `reynolds` at the
+    /// cruise speed: the file's, or by default ×¼, ×½, ×1, ×2 and ×4 of it (a speed range
+    /// from a quarter to four times cruise, or the span's chord variation), none below 3×10⁴,
+    /// where a laminar section's boundary layer separates before it transitions.
+    pub fn reynolds_at(&self, reynolds: f64) -> Vec<f64> {
+        if !self.reynolds.is_empty() {
+            return self.reynolds.clone();
+        }
+        let mut out: Vec<f64> = [0.25, 0.5, 1.0, 2.0, 4.0].iter().map(|k| (k * reynolds).max(3e4)).collect();
+        out.dedup();
+        out
+    }
 }
 
 /// A break in a surface's planform ([`SurfaceDefinition::cranks`]).
@@ -552,11 +610,11 @@ impl SurfaceDefinition {
         cuts.sort_by(f64::total_cmp);
         cuts.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
         let airfoil = Airfoil::Naca4(planform.section()?);
-        let polar = match self.polar {
-            None => None,
-            Some(points) => Some(Cdcl::from_points(points).ok_or_else(|| {
+        let polar = match &self.polar {
+            None | Some(PolarModel::Computed { .. }) => None,
+            Some(PolarModel::Typed(points)) => Some(SectionPolar::Typed(Cdcl::from_points(*points).ok_or_else(|| {
                 invalid(&format!("{}.polar", self.name), "three finite (cl, cd) points with distinct cl are needed")
-            })?),
+            })?)),
         };
         let mut sections = Vec::with_capacity(cuts.len());
         // Leading edge and chord along the panel holding a station; twist linear over the half.
@@ -569,7 +627,7 @@ impl SurfaceDefinition {
         for &eta in &cuts {
             let (le, chord) = along(eta);
             let twist = root.twist + (tip.twist - root.twist) * eta;
-            let mut section = Section { polar, ..Section::new(place(le), chord, twist, airfoil.clone())? };
+            let mut section = Section { polar: polar.clone(), ..Section::new(place(le), chord, twist, airfoil.clone())? };
             for c in self.controls.iter().filter(|c| c.from - 1e-12 <= eta && eta <= c.to + 1e-12) {
                 section = section.with_control(SectionControl {
                     name: c.name.clone(),
@@ -1327,12 +1385,12 @@ mod tests {
     #[test]
     fn a_surface_polar_reaches_every_strip() {
         let mut wing = SurfaceDefinition::wing("wing", MorphParameters::rectangular(2.0, 0.3, 0.12));
-        wing.polar = Some([-0.4, 0.02, 0.2, 0.01, 1.2, 0.03]);
+        wing.polar = Some(PolarModel::Typed([-0.4, 0.02, 0.2, 0.01, 1.2, 0.03]));
         let w = wing.build(&[], &[]).unwrap();
-        assert!(w.sections().iter().all(|s| s.polar.is_some_and(|p| (p.minimum[1] - 0.01).abs() < 1e-15)));
+        assert!(w.sections().iter().all(|s| matches!(&s.polar, Some(SectionPolar::Typed(p)) if (p.minimum[1] - 0.01).abs() < 1e-15)));
         let lattice = crate::lattice::Lattice::new(&[LiftingSurface::new(w, 4, 6, Spacing::Cosine)]).unwrap();
         assert!(lattice.strips.iter().all(|s| s.polar.is_some()));
-        wing.polar = Some([0.2, 0.02, 0.2, 0.01, 1.2, 0.03]);
+        wing.polar = Some(PolarModel::Typed([0.2, 0.02, 0.2, 0.01, 1.2, 0.03]));
         assert!(matches!(wing.build(&[], &[]), Err(GeometryError::Definition { field, .. }) if field == "wing.polar"));
     }
 

@@ -11,7 +11,7 @@
 //!   its control point at three quarters of its chord, midway across its strip.
 
 use crate::error::{GeometryError, Result};
-use crate::polar::Cdcl;
+use crate::polar::StripPolar;
 use crate::surface::{chain_stations, lerp, station_curves, LiftingSurface};
 use crate::wing::{Chain, SectionFrame};
 use nalgebra::Vector3;
@@ -60,8 +60,8 @@ pub struct Strip {
     /// Fraction of the way across the strip, from its first edge, of its control station
     /// (½ on the mean surface; AVL's odd spanwise point otherwise).
     pub station: f64,
-    /// The strip's drag polar, interpolated between its sections' ([`Cdcl::between`]).
-    pub polar: Option<Cdcl>,
+    /// The strip's drag polar, interpolated between its sections' ([`StripPolar::between`]).
+    pub polar: Option<StripPolar>,
 }
 
 /// Where a lattice puts its vortices and control points (see the [module documentation](self)).
@@ -206,7 +206,7 @@ impl Lattice {
                     chord: (te - le).norm(),
                     width: d.y.hypot(d.z),
                     station: 0.5,
-                    polar: Cdcl::between(
+                    polar: StripPolar::between(
                         chain.sections[segment].polar.as_ref(),
                         chain.sections[segment + 1].polar.as_ref(),
                         eta_mid,

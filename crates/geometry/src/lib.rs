@@ -66,7 +66,7 @@ pub use lattice::{ControlGroup, ControlPanel, Lattice, LatticePanel, LatticeSurf
 pub use mesh::{MeshConflicts, MeshPanel, PanelGrid, PanelKind, SurfaceMesh, WakePanel};
 pub use morph::{MorphParameters, PivotingWing, TelescopingWing};
 pub use naca::{Naca4, TrailingEdge};
-pub use polar::Cdcl;
+pub use polar::{Cdcl, PolarCurve, PolarTable, SectionPolar, StripPolar};
 pub use spacing::{avl_chordwise, avl_spacer, avl_spanwise, ChordwisePoints, Spacing};
 pub use surface::{Aircraft, LiftingSurface, Reference, Spanwise, MAX_PANELS};
 pub use vtk::VtkPolyData;

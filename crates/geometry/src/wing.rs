@@ -2,7 +2,7 @@
 
 use crate::airfoil::Airfoil;
 use crate::error::{finite, positive, GeometryError, Result};
-use crate::polar::Cdcl;
+use crate::polar::SectionPolar;
 use nalgebra::{Rotation3, Unit, Vector3};
 
 /// A control surface carried by a section; a segment carries it when both its end sections do.
@@ -37,9 +37,10 @@ pub struct Section {
     /// placement moves each element's control point from its three-quarter point to
     /// $\tfrac14 + \tfrac12\,\mathrm{CLAF}$ of its chord, which scales its lift slope by it.
     pub claf: f64,
-    /// The section's typed drag polar (AVL's `CDCL`), if any: the lattice gives each strip the
-    /// polar interpolated across the span ([`Cdcl::between`]) and the solver its viscous force.
-    pub polar: Option<Cdcl>,
+    /// The section's drag polar (AVL's typed `CDCL`, or a table over Reynolds number), if any: the
+    /// lattice gives each strip the polar interpolated across the span
+    /// ([`crate::StripPolar::between`]) and the solver its viscous force.
+    pub polar: Option<SectionPolar>,
 }
 
 impl Section {
@@ -153,6 +154,19 @@ impl Wing {
             }
         }
         Ok(wing)
+    }
+
+    /// The wing with every section's drag polar set to `polar` (both halves').
+    pub fn with_polar(mut self, polar: Option<SectionPolar>) -> Self {
+        for s in &mut self.sections {
+            s.polar = polar.clone();
+        }
+        if let Layout::Independent(left) = &mut self.layout {
+            for s in left {
+                s.polar = polar.clone();
+            }
+        }
+        self
     }
 
     /// The sections as given (the right half, or the whole surface for [`Layout::Single`]).

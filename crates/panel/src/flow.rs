@@ -16,6 +16,10 @@ use std::collections::BTreeMap;
 /// Sea-level density of the International Standard Atmosphere, kg/m³.
 pub const SEA_LEVEL_DENSITY: f64 = 1.225;
 
+/// Sea-level dynamic viscosity of the International Standard Atmosphere (Sutherland's law at
+/// 288.15 K), Pa·s.
+pub const SEA_LEVEL_VISCOSITY: f64 = 1.7894e-5;
+
 /// The state of the flow about the aircraft.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FlowCondition {
@@ -29,6 +33,9 @@ pub struct FlowCondition {
     pub rates: Vector3<f64>,
     /// Air density, kg/m³.
     pub density: f64,
+    /// Air's dynamic viscosity, Pa·s: with the density, the airspeed and a strip's chord, the
+    /// Reynolds number of a tabulated section polar ([`morph_geometry::StripPolar`]).
+    pub viscosity: f64,
     /// Control deflections by name, rad.
     pub controls: BTreeMap<String, f64>,
 }
@@ -41,6 +48,7 @@ impl Default for FlowCondition {
             beta: 0.0,
             rates: Vector3::zeros(),
             density: SEA_LEVEL_DENSITY,
+            viscosity: SEA_LEVEL_VISCOSITY,
             controls: BTreeMap::new(),
         }
     }
@@ -69,6 +77,7 @@ impl FlowCondition {
         };
         check("airspeed", self.airspeed, true)?;
         check("density", self.density, true)?;
+        check("viscosity", self.viscosity, true)?;
         check("alpha", self.alpha, false)?;
         check("beta", self.beta, false)?;
         for r in self.rates.iter() {

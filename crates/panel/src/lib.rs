@@ -51,7 +51,7 @@ pub mod vortex_lattice;
 pub use avl_model::avl_model;
 pub use avl_names::{against_avl_print, avl_quantities, compare_with_avl, Agreement};
 pub use error::{PanelError, Result};
-pub use flow::FlowCondition;
+pub use flow::{FlowCondition, SEA_LEVEL_DENSITY, SEA_LEVEL_VISCOSITY};
 pub use loads::{Coefficients, Loads, StabilityDerivatives};
 pub use resolution::ResolutionWarning;
 pub use source_doublet::{PanelMethod, PanelOptions, PanelSolution};

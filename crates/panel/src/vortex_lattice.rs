@@ -1124,12 +1124,15 @@ impl VortexLattice {
         blocks.concat()
     }
 
-    /// The viscous force of every strip with a polar ([`morph_geometry::Cdcl`]), as AVL applies
-    /// it: the strip's lift coefficient $c_l$ (its inviscid force along its lift direction, the
-    /// stability x axis crossed with its spanwise axis, per $q$ and its area) gives $c_d(c_l)$, and
+    /// The viscous force of every strip with a polar ([`morph_geometry::StripPolar`]), as AVL
+    /// applies it: the strip's lift coefficient $c_l$ (its inviscid force along its lift direction,
+    /// the stability x axis crossed with its spanwise axis, per $q$ and its area) and, for a
+    /// tabulated polar, its Reynolds number $\rho |\mathbf V| c/\mu$ give $c_d(c_l, Re)$, and
     /// the force $\frac12\rho S c_d |\mathbf V|\mathbf V$ acts along the onset $\mathbf V$ (freestream and
-    /// rotation) at the quarter-chord point of its control station. Its rates are exact: through
-    /// $c_l$'s rate (its force's, and its lift direction's turn with α) and the onset's.
+    /// rotation) at the quarter-chord point of its control station. Its rates are exact through
+    /// $c_l$'s rate (its force's, and its lift direction's turn with α) and the onset's, with the
+    /// Reynolds number held (a rate changes a strip's speed by a small fraction, and the drag's
+    /// dependence on Re is weak).
     /// `(strip, [(force, moment about the reference) per column])`.
     fn viscous_loads(
         &self,
@@ -1157,10 +1160,10 @@ impl VortexLattice {
                 let force_of = |c: usize| -> Vector3<f64> { strip.panels.clone().map(|i| loads[i][c].0).sum() };
                 let f0 = force_of(0);
                 let cl = f0.dot(&lift_axis) / (q * area);
-                let (cd, cd_cl) = polar.drag(cl);
                 let point = strip.leading_edge + Vector3::new(0.25 * strip.chord, 0.0, 0.0);
                 let v = onset.relative(&point, Vector3::zeros());
                 let speed = v.norm();
+                let (cd, cd_cl) = polar.drag(cl, flow.density * speed * strip.chord / flow.viscosity);
                 let arm = point - reference;
                 let mut out = Vec::with_capacity(1 + variables.len());
                 let f = half_rho * area * cd * speed * v;

@@ -183,7 +183,7 @@ fn derivatives_with_bodies_and_polars_equal_finite_differences() {
     let mut lattice = geometry.lattice().unwrap();
     let polar = morph_geometry::Cdcl::from_points([-0.2, 0.02, 0.3, 0.01, 0.45, 0.015]).unwrap();
     for strip in &mut lattice.strips {
-        strip.polar = Some(polar);
+        strip.polar = Some(morph_geometry::StripPolar::Typed(polar));
     }
     let model = VortexLattice::new(lattice, geometry.reference, VlmOptions::avl().with_mach(0.3))
         .unwrap()

@@ -127,14 +127,17 @@ fn of(c: &Coefficients, load: Load) -> f64 {
 pub fn coefficients(definition: &AircraftDefinition, p: &[f64], options: &DatabaseOptions) -> Result<Vec<f64>> {
     definition.check_values(p)?;
     let cg = definition.centre_of_gravity(p)?;
-    let geometry = definition.geometry(p, cg)?;
+    let geometry = super::polars::geometry(definition, p, cg)?;
     let speed = definition.cruise.speed;
+    let air = morph_dynamics_core::atmosphere::isa(definition.cruise.altitude)?;
+    // The cruise air: the strips' Reynolds numbers of computed polars follow it.
+    let at = |alpha: f64| FlowCondition { density: air.density, viscosity: air.viscosity, ..FlowCondition::new(speed, alpha) };
     let (zero, at, d) = match options.method {
         Method::VortexLattice => {
             let vlm = VlmOptions::default().with_mach(options.mach);
             let lattice = VortexLattice::new(Lattice::new(&geometry.surfaces)?, geometry.reference, vlm)?;
-            let zero = lattice.solve(&FlowCondition::new(speed, 0.0))?.total.coefficients;
-            let (at, d) = lattice.derivatives(&FlowCondition::new(speed, options.alpha))?;
+            let zero = lattice.solve(&at(0.0))?.total.coefficients;
+            let (at, d) = lattice.derivatives(&at(options.alpha))?;
             (zero, at.total.coefficients, d)
         }
         Method::Panel => {

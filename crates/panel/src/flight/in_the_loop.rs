@@ -252,8 +252,9 @@ impl LatticeInTheLoop {
         }
         let definition = &self.definition;
         let cg = definition.centre_of_gravity(values)?;
-        let lattice_at = |p: &[f64]| -> Result<Lattice> { Ok(Lattice::new(&definition.geometry(p, cg)?.surfaces)?) };
-        let geometry = definition.geometry(values, cg)?;
+        let lattice_at =
+            |p: &[f64]| -> Result<Lattice> { Ok(Lattice::new(&super::polars::geometry(definition, p, cg)?.surfaces)?) };
+        let geometry = super::polars::geometry(definition, values, cg)?;
         let lattice = Lattice::new(&geometry.surfaces)?;
         let motion = if moving { Some(SurfaceMotion::of_shape_change(lattice_at, values, rates)?) } else { None };
         let store = self.options.between == Between::Solve || self.options.refresh == Refresh::EveryEvaluation;

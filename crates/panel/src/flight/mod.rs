@@ -12,8 +12,9 @@
 //! - [`avl`]: the lattice of an AVL geometry and mass file as a rigid aircraft;
 //! - [`in_the_loop`]: the lattice of the current shape solved during a simulation;
 //! - [`coupled`]: the lattice in the loop with the unsteady lattice's shed-wake departure from it;
-//! - [`morphing`]: a definition's surfaces as the unsteady lattice's moving grids.
-//! - [`shard_file`]: a database, whole or a shard of it, as one text file.
+//! - [`morphing`]: a definition's surfaces as the unsteady lattice's moving grids;
+//! - [`shard_file`]: a database, whole or a shard of it, as one text file;
+//! - [`polars`]: computed section polars given to a definition's surfaces.
 
 pub mod adapter;
 pub mod avl;
@@ -21,6 +22,7 @@ pub mod coupled;
 pub mod database;
 pub mod in_the_loop;
 pub mod morphing;
+pub mod polars;
 pub mod shard_file;
 
 /// The flight crate's types a database returns and takes, so that a user of this crate alone can
