@@ -143,7 +143,8 @@ fn the_database_takes_mach_and_surface_polars() {
     let beta = (1.0f64 - 0.5 * 0.5).sqrt();
     let (compressible, _) = slope(&def, 0.5);
     assert!(compressible > incompressible && compressible < incompressible / beta, "{compressible} {incompressible}");
-    def.surfaces[0].polar = Some(morph_dynamics::geometry::definition::PolarModel::Typed([-0.5, 0.02, 0.2, 0.01, 1.2, 0.03]));
+    def.surfaces[0].polar =
+        Some(morph_dynamics::geometry::definition::PolarModel::Typed([-0.5, 0.02, 0.2, 0.01, 1.2, 0.03]));
     let (_, with_polar) = slope(&def, 0.0);
     // At zero lift the wing's strips sit near their polar's minimum drag, 0.01 on its area.
     assert!(with_polar > drag + 0.005, "{with_polar} against {drag}");

@@ -2,10 +2,12 @@
 //! morph state.
 
 use crate::coefficient::{Coefficient, Load, Variable};
+use crate::drag::{Air as DragAir, DragTables};
 use crate::error::{DynamicsError, Result};
 use crate::morph::MorphState;
 use crate::table::{Bounds, Cell, CoefficientTables, Packed};
 use nalgebra::Vector3;
+use std::sync::Arc;
 
 /// The primary control surfaces' channel names, in the order [`Controls::surface`] indexes them
 /// and [`Variable::Control`] indices of a model's constants refer to. Trim and the stability
@@ -204,6 +206,8 @@ pub struct TableAero {
     /// derivatives of the six loads at every node ([`OTHERS`] values, absent without such controls).
     others: Vec<String>,
     others_packed: Option<Packed>,
+    /// The drag at every speed, replacing the tables' linear drag ([`TableAero::with_drag`]).
+    drag: Option<Arc<DragTables>>,
 }
 
 /// The derivatives of the six loads per each of the [`OTHER_CHANNELS`].
@@ -265,7 +269,22 @@ impl TableAero {
             packed,
             others,
             others_packed,
+            drag: None,
         })
+    }
+
+    /// The same with its drag coefficient taken from `drag` ([`crate::drag`]: the induced drag's
+    /// quadratic in α and the elevator, the strips' profile drag at the flight's Reynolds numbers,
+    /// the constant) in place of the tables' drag, which is linear in α and the controls about
+    /// one linearisation: for flight across a speed range. The elevator is the pitch control δ;
+    /// the viscosity is the tables' ([`DragTables::viscosity`]).
+    pub fn with_drag(self, drag: Arc<DragTables>) -> Self {
+        Self { drag: Some(drag), ..self }
+    }
+
+    /// The drag tables that replace the tables' drag, if any.
+    pub fn drag_tables(&self) -> Option<&DragTables> {
+        self.drag.as_deref()
     }
 
     fn layout(
@@ -420,6 +439,11 @@ impl TableAero {
         };
         let mut c = coefficients_of(i, d);
         self.add_others(&mut c, &i.controls, &cell);
+        if let Some(drag) = &self.drag {
+            let air = DragAir { airspeed: i.airspeed, density: i.density, viscosity: drag.viscosity() };
+            c[Load::Drag.index()] =
+                drag.drag_within(self.bounds, &i.morph, i.alpha, i.controls.surface(0), &air)?.total();
+        }
         Ok(([d[0], d[1], d[2]], c))
     }
 

@@ -9,7 +9,8 @@
 //! * [`morph`]: the morph state of any number of named parameters and its schedules;
 //!   [`aero`], [`coefficient`] and [`table`]: aerodynamics behind one trait, typed coefficient
 //!   names, coefficient tables over N morph parameters with multilinear interpolation (the
-//!   thesis's SURFACES tables among them); [`schedule`]: morph schedules; [`atmosphere`]: ISA; [`integrate`]: RK4 and
+//!   thesis's SURFACES tables among them); [`drag`]: induced and strip profile drag over the morph
+//!   grid at any speed; [`schedule`]: morph schedules; [`atmosphere`]: ISA; [`integrate`]: RK4 and
 //!   Dormand–Prince 5(4); [`builtin`]: the default aircraft (its file and tables); [`history`]: time histories and CSV;
 //!   [`lag`]: a quasi-steady model with the lag of a shape change.
 //!
@@ -48,6 +49,7 @@ pub mod body;
 pub mod builtin;
 pub mod coefficient;
 pub mod definition;
+pub mod drag;
 pub mod error;
 pub mod history;
 pub mod integrate;

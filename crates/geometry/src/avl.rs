@@ -586,7 +586,11 @@ impl SurfaceBlock {
             .sections
             .into_iter()
             .zip(self.options.claf.iter().zip(&self.options.cdcl))
-            .map(|((s, _), (claf, cdcl))| Section { claf: *claf, polar: cdcl.and_then(Cdcl::from_points).map(SectionPolar::Typed), ..s })
+            .map(|((s, _), (claf, cdcl))| Section {
+                claf: *claf,
+                polar: cdcl.and_then(Cdcl::from_points).map(SectionPolar::Typed),
+                ..s
+            })
             .collect();
         let layout = if self.duplicate { Layout::Mirrored } else { Layout::Single };
         if self.duplicate && sections.iter().any(|s| s.leading_edge.y < -1e-12) {

@@ -612,9 +612,11 @@ impl SurfaceDefinition {
         let airfoil = Airfoil::Naca4(planform.section()?);
         let polar = match &self.polar {
             None | Some(PolarModel::Computed { .. }) => None,
-            Some(PolarModel::Typed(points)) => Some(SectionPolar::Typed(Cdcl::from_points(*points).ok_or_else(|| {
-                invalid(&format!("{}.polar", self.name), "three finite (cl, cd) points with distinct cl are needed")
-            })?)),
+            Some(PolarModel::Typed(points)) => {
+                Some(SectionPolar::Typed(Cdcl::from_points(*points).ok_or_else(|| {
+                    invalid(&format!("{}.polar", self.name), "three finite (cl, cd) points with distinct cl are needed")
+                })?))
+            }
         };
         let mut sections = Vec::with_capacity(cuts.len());
         // Leading edge and chord along the panel holding a station; twist linear over the half.
@@ -627,7 +629,8 @@ impl SurfaceDefinition {
         for &eta in &cuts {
             let (le, chord) = along(eta);
             let twist = root.twist + (tip.twist - root.twist) * eta;
-            let mut section = Section { polar: polar.clone(), ..Section::new(place(le), chord, twist, airfoil.clone())? };
+            let mut section =
+                Section { polar: polar.clone(), ..Section::new(place(le), chord, twist, airfoil.clone())? };
             for c in self.controls.iter().filter(|c| c.from - 1e-12 <= eta && eta <= c.to + 1e-12) {
                 section = section.with_control(SectionControl {
                     name: c.name.clone(),
@@ -1387,7 +1390,10 @@ mod tests {
         let mut wing = SurfaceDefinition::wing("wing", MorphParameters::rectangular(2.0, 0.3, 0.12));
         wing.polar = Some(PolarModel::Typed([-0.4, 0.02, 0.2, 0.01, 1.2, 0.03]));
         let w = wing.build(&[], &[]).unwrap();
-        assert!(w.sections().iter().all(|s| matches!(&s.polar, Some(SectionPolar::Typed(p)) if (p.minimum[1] - 0.01).abs() < 1e-15)));
+        assert!(w
+            .sections()
+            .iter()
+            .all(|s| matches!(&s.polar, Some(SectionPolar::Typed(p)) if (p.minimum[1] - 0.01).abs() < 1e-15)));
         let lattice = crate::lattice::Lattice::new(&[LiftingSurface::new(w, 4, 6, Spacing::Cosine)]).unwrap();
         assert!(lattice.strips.iter().all(|s| s.polar.is_some()));
         wing.polar = Some(PolarModel::Typed([0.2, 0.02, 0.2, 0.01, 1.2, 0.03]));

@@ -226,8 +226,11 @@ impl StripPolar {
         };
         let (inner, outer) = (table(a), table(b));
         if inner.is_some() || outer.is_some() {
-            (f < 1.0 && inner.is_some() || f > 0.0 && outer.is_some())
-                .then_some(StripPolar::Table { inner, outer, fraction: f })
+            (f < 1.0 && inner.is_some() || f > 0.0 && outer.is_some()).then_some(StripPolar::Table {
+                inner,
+                outer,
+                fraction: f,
+            })
         } else {
             Cdcl::between(typed(a).as_ref(), typed(b).as_ref(), f).map(StripPolar::Typed)
         }
@@ -312,7 +315,9 @@ mod tests {
             let numeric = (t.drag(cl + 1e-7, 3e5).0 - t.drag(cl - 1e-7, 3e5).0) / 2e-7;
             assert_relative_eq!(t.drag(cl, 3e5).1, numeric, epsilon = 1e-6);
         }
-        assert_eq!(t.lift_range(1e6), [-0.4, 1.0]);
+        let range = t.lift_range(1e6);
+        assert_relative_eq!(range[0], -0.4);
+        assert_relative_eq!(range[1], 1.0);
         assert!(PolarTable::new(vec![]).is_none());
         assert!(PolarTable::new(vec![PolarCurve { reynolds: 1e5, points: vec![[0.3, 0.01], [0.2, 0.01]] }]).is_none());
     }

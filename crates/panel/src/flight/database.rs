@@ -131,7 +131,11 @@ pub fn coefficients(definition: &AircraftDefinition, p: &[f64], options: &Databa
     let speed = definition.cruise.speed;
     let air = morph_dynamics_core::atmosphere::isa(definition.cruise.altitude)?;
     // The cruise air: the strips' Reynolds numbers of computed polars follow it.
-    let at = |alpha: f64| FlowCondition { density: air.density, viscosity: air.viscosity, ..FlowCondition::new(speed, alpha) };
+    let at = |alpha: f64| FlowCondition {
+        density: air.density,
+        viscosity: air.viscosity,
+        ..FlowCondition::new(speed, alpha)
+    };
     let (zero, at, d) = match options.method {
         Method::VortexLattice => {
             let vlm = VlmOptions::default().with_mach(options.mach);

@@ -9,6 +9,7 @@
 //! as the flight model's sources. Every module here goes through it:
 //!
 //! - [`database`]: coefficient tables of an aircraft definition over its morph grid;
+//! - [`drag`]: its drag tables, the induced and profile drag at any speed;
 //! - [`avl`]: the lattice of an AVL geometry and mass file as a rigid aircraft;
 //! - [`in_the_loop`]: the lattice of the current shape solved during a simulation;
 //! - [`coupled`]: the lattice in the loop with the unsteady lattice's shed-wake departure from it;
@@ -20,6 +21,7 @@ pub mod adapter;
 pub mod avl;
 pub mod coupled;
 pub mod database;
+pub mod drag;
 pub mod in_the_loop;
 pub mod morphing;
 pub mod polars;

@@ -62,7 +62,7 @@ pub fn attached_curve(polar: &Polar) -> Option<PolarCurve> {
     below.reverse();
     let above = walk(&mut (best + 1..p.len()), 1.0);
     let points: Vec<[f64; 2]> = below.into_iter().chain([[p[best].cl, p[best].cd]]).chain(above).collect();
-    (points.len() >= 2).then(|| PolarCurve { reynolds: polar.reynolds, points })
+    (points.len() >= 2).then_some(PolarCurve { reynolds: polar.reynolds, points })
 }
 
 /// The polars of `airfoil` at each Reynolds number in `reynolds`, with transition criterion `ncrit`,
