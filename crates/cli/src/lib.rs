@@ -8,6 +8,7 @@
 //! morph database --aircraft FILE [--method vlm|panel] [--shard I --of N] --out FILE
 //! morph merge SHARD... --out FILE
 //! morph unsteady --span B --chord C --alpha DEG --speed V --chordwise N --spanwise M [--motion …] --out FILE.csv
+//! morph payoff --aircraft FILE [--out DIR] [--speed-from V --speed-to V --speeds N] [--mission F.json] [--cd0 C]
 //! morph polar --naca 2412 --re 1e6 [--ncrit 9] [--alpha-from -6 --alpha-to 12 --alpha-step 1] [--afile F.dat] --out FILE.csv
 //! ```
 //!
@@ -24,6 +25,7 @@
 
 pub mod avl;
 pub mod database;
+pub mod payoff;
 pub mod polar;
 pub mod study;
 pub mod unsteady;
@@ -150,6 +152,8 @@ pub enum Command {
     Unsteady(unsteady::UnsteadyArgs),
     /// A section's polar: the panel method coupled with an integral boundary layer.
     Polar(polar::PolarArgs),
+    /// What morphing buys: section polars, performance, the best shape at every speed, a mission.
+    Payoff(payoff::PayoffArgs),
 }
 
 impl Command {
@@ -162,6 +166,7 @@ impl Command {
             Command::Merge(_) => "merge",
             Command::Unsteady(_) => "unsteady",
             Command::Polar(_) => "polar",
+            Command::Payoff(_) => "payoff",
         }
     }
 
@@ -177,6 +182,7 @@ impl Command {
             Command::Merge(a) => database::merge(a),
             Command::Unsteady(a) => unsteady::run(a),
             Command::Polar(a) => polar::run(a),
+            Command::Payoff(a) => payoff::run(a),
         }
     }
 }

@@ -135,6 +135,19 @@ pub enum ControlError {
     /// A value was not finite.
     #[error("non-finite {0}")]
     NonFinite(&'static str),
+    /// An analysis's input that does not fit it (no drag tables, no feasible shape, a speed at
+    /// which the aircraft does not fly), said in a sentence.
+    #[error("{0}")]
+    Input(String),
+    /// No shape meets the constraints at a flight condition.
+    #[error("no feasible shape at {airspeed} m/s: the least violating breaks {}", violated.join(", "))]
+    Infeasible {
+        /// Airspeed, m/s.
+        airspeed: f64,
+        /// The constraints the least violating shape breaks (`throttle`, `stall`, …; `trim` where
+        /// no shape trims).
+        violated: Vec<String>,
+    },
 }
 
 /// The result type of the control crate.

@@ -32,6 +32,8 @@ pub mod linearize;
 pub mod longitudinal;
 pub mod lqr;
 pub mod modes;
+pub mod optimal;
+pub mod performance;
 pub mod place;
 pub mod sas;
 pub mod six_dof;

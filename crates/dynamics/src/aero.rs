@@ -146,6 +146,14 @@ pub trait AeroModel {
     fn loads(&self, input: &AeroInput) -> Result<AeroLoads>;
 }
 
+/// A borrowed model is a model: many aircraft (one a shape) can fly one set of tables.
+impl<A: AeroModel + ?Sized> AeroModel for &A {
+    #[inline]
+    fn loads(&self, input: &AeroInput) -> Result<AeroLoads> {
+        (**self).loads(input)
+    }
+}
+
 /// sin α and cos α of the input's velocity itself, without transcendental functions.
 #[inline(always)]
 #[allow(clippy::imprecise_flops)] // hypot's care for overflow costs more than the whole kernel here
@@ -208,6 +216,24 @@ pub struct TableAero {
     others_packed: Option<Packed>,
     /// The drag at every speed, replacing the tables' linear drag ([`TableAero::with_drag`]).
     drag: Option<Arc<DragTables>>,
+    /// Whether between nodes the tables are interpolated smoothly ([`TableAero::smooth`]).
+    smooth: bool,
+}
+
+/// Where a morph state lies in the tables: its multilinear cell, or its smooth weights.
+enum Place {
+    Cell(Cell),
+    Smooth(Vec<(usize, f64)>),
+}
+
+impl Place {
+    #[inline]
+    fn values<const N: usize>(&self, packed: &Packed) -> [f64; N] {
+        match self {
+            Place::Cell(cell) => packed.at(cell),
+            Place::Smooth(w) => packed.weighted(w),
+        }
+    }
 }
 
 /// The derivatives of the six loads per each of the [`OTHER_CHANNELS`].
@@ -270,6 +296,25 @@ impl TableAero {
             others,
             others_packed,
             drag: None,
+            smooth: false,
+        })
+    }
+
+    /// The same interpolating between nodes with the grid's smooth (C¹ cubic Hermite) weights
+    /// ([`crate::table::Grid::smooth_weights`]) instead of multilinearly: for a search over the
+    /// shape (the best shape at a speed, [`crate::drag`]), whose optimum a multilinear
+    /// interpolant's kinks at the nodes would draw onto them. On the nodes both are the tables.
+    pub fn smooth(self) -> Self {
+        Self { smooth: true, ..self }
+    }
+
+    /// Where `morph` lies, by this model's interpolation.
+    #[inline]
+    fn place(&self, morph: &MorphState) -> Result<Place> {
+        Ok(if self.smooth {
+            Place::Smooth(self.tables.grid().smooth_weights(morph, self.bounds)?)
+        } else {
+            Place::Cell(self.tables.cell(morph, self.bounds)?)
         })
     }
 
@@ -391,7 +436,7 @@ impl TableAero {
     /// Every coefficient at a morph state.
     #[inline]
     fn interpolate(&self, morph: &MorphState) -> Result<Dense> {
-        Ok(self.packed.at(&self.tables.cell(morph, self.bounds)?))
+        Ok(self.place(morph)?.values(&self.packed))
     }
 
     /// Reference area, chord and span at a morph state.
@@ -411,8 +456,7 @@ impl TableAero {
             Coefficient::Load { load, per } => match (slot(per), &self.others_packed) {
                 (s, _) if s < VARIABLES => d[dense(load, s)],
                 (s, Some(others)) if s < VARIABLES + OTHER_CHANNELS => {
-                    let cell = self.tables.cell(morph, self.bounds)?;
-                    others.at::<OTHERS>(&cell)[6 * (s - VARIABLES) + load.index()]
+                    self.place(morph)?.values::<OTHERS>(others)[6 * (s - VARIABLES) + load.index()]
                 }
                 _ => 0.0,
             },
@@ -428,17 +472,21 @@ impl TableAero {
     /// morphs, mostly) from the node's own values, not a copy.
     #[inline(always)]
     fn evaluate(&self, i: &AeroInput) -> Result<([f64; 3], [f64; 6])> {
-        let cell = self.tables.cell(&i.morph, self.bounds)?;
+        let place = self.place(&i.morph)?;
         let interpolated: Dense;
-        let d: &Dense = match cell.node() {
+        let on_node = match &place {
+            Place::Cell(cell) => cell.node(),
+            Place::Smooth(_) => None,
+        };
+        let d: &Dense = match on_node {
             Some(n) => self.packed.node(n),
             None => {
-                interpolated = self.packed.at(&cell);
+                interpolated = place.values(&self.packed);
                 &interpolated
             }
         };
         let mut c = coefficients_of(i, d);
-        self.add_others(&mut c, &i.controls, &cell);
+        self.add_others(&mut c, &i.controls, &place);
         if let Some(drag) = &self.drag {
             let air = DragAir { airspeed: i.airspeed, density: i.density, viscosity: drag.viscosity() };
             c[Load::Drag.index()] =
@@ -449,9 +497,9 @@ impl TableAero {
 
     /// Adds the other channels' contributions (none for most aircraft: one branch).
     #[inline]
-    fn add_others(&self, c: &mut [f64; 6], controls: &Controls, cell: &Cell) {
+    fn add_others(&self, c: &mut [f64; 6], controls: &Controls, place: &Place) {
         let Some(others) = &self.others_packed else { return };
-        let d = others.at::<OTHERS>(cell);
+        let d = place.values::<OTHERS>(others);
         for (row, x) in d.as_chunks::<6>().0.iter().zip(controls.other) {
             for (o, v) in c.iter_mut().zip(row) {
                 *o += v * x;

@@ -12,14 +12,19 @@
 //!
 //! The drag at a speed is then $C_D = C_{Di} + \sum_k (S_k/S)\,c_{d,k}(c_{l,k}, Re_k) + C_{D0}$, each
 //! strip at its own Reynolds number $\rho V c_k/\mu$, and the constant $C_{D0}$ (the aircraft file's
-//! `cd0`: what no surface's polar holds) on top. Between nodes the nodes' drags at the same α, δ
-//! and speed are blended with the coefficient tables' multilinear weights.
+//! `cd0`: what no surface's polar holds) on top. Between nodes the ingredients are blended with the
+//! grid's smooth (C¹ cubic Hermite) weights ([`Grid::smooth_weights`]) — the induced drag's
+//! coefficients, and each strip's lift plane, chord and area — and each strip's drag is taken from
+//! the nodes' polars at its blended lift and Reynolds number, so that the drag is a smooth
+//! function of the shape and its minimum over the shape need not sit on a node (as a multilinear
+//! blend's kinks would put it).
 //! [`crate::aero::TableAero::with_drag`] puts this drag into a table model's loads.
 
 use crate::error::{DynamicsError, Result};
 use crate::morph::MorphState;
 use crate::table::{Bounds, Grid};
-use morph_geometry::StripPolar;
+use morph_geometry::{PolarTable, StripPolar};
+use std::sync::Arc;
 
 /// One strip of a [`DragNode`].
 #[derive(Debug, Clone, PartialEq)]
@@ -103,6 +108,16 @@ impl DragTables {
                 || n.strips.iter().any(|s| !(finite(&s.lift) && s.chord > 0.0 && s.area.is_finite() && s.area >= 0.0))
         });
         let non_finite = bad.count();
+        if let Some(first) = nodes.first() {
+            if nodes.iter().any(|n| n.strips.len() != first.strips.len()) {
+                return Err(DynamicsError::TableValues {
+                    name: "drag strips (the same number at every node)".into(),
+                    expected: first.strips.len(),
+                    found: nodes.iter().map(|n| n.strips.len()).find(|&l| l != first.strips.len()).unwrap_or(0),
+                    non_finite: 0,
+                });
+            }
+        }
         if nodes.len() != grid.node_count() || non_finite > 0 || !constant.is_finite() {
             return Err(DynamicsError::TableValues {
                 name: "drag".into(),
@@ -155,63 +170,114 @@ impl DragTables {
         delta: f64,
         air: &Air,
     ) -> Result<DragBreakdown> {
-        let cell = self.grid.cell(morph, bounds)?;
-        let mut out = DragBreakdown { constant: self.constant, ..DragBreakdown::default() };
-        for (n, w) in cell.corners() {
-            let node = &self.nodes[n];
-            let [c0, ca, cd, caa, cad, cdd] = node.induced;
-            out.induced +=
+        let weights = self.grid.smooth_weights(morph, bounds)?;
+        let mut induced = 0.0;
+        for &(n, w) in &weights {
+            let [c0, ca, cd, caa, cad, cdd] = self.nodes[n].induced;
+            induced +=
                 w * (c0 + ca * alpha + cd * delta + caa * alpha * alpha + cad * alpha * delta + cdd * delta * delta);
-            out.profile += w * profile(node, alpha, delta, air);
         }
-        Ok(out)
+        let mut profile = 0.0;
+        self.for_each_strip(&weights, alpha, delta, air, |strip| {
+            profile +=
+                strip.area * strip.polars.iter().map(|(p, w)| w * p.drag(strip.cl, strip.reynolds).0).sum::<f64>();
+        });
+        Ok(DragBreakdown { induced, profile, constant: self.constant })
     }
 
     /// The largest ratio of a strip's lift coefficient to the most its section's polar holds
-    /// attached at its Reynolds number (the upper end of its table, [`morph_geometry::PolarTable::lift_range`]),
-    /// over the strips with a tabulated polar, blended between nodes as the drag is: 1 where the
-    /// first strip reaches its $c_{l,max}$. `None` where no strip has a table.
+    /// attached at its Reynolds number (the upper end of its table,
+    /// [`morph_geometry::PolarTable::lift_range`]), over the strips with tabulated polars: 1 where
+    /// the first strip reaches its $c_{l,max}$. `None` where no strip has a table.
     pub fn stall_ratio(&self, morph: &MorphState, alpha: f64, delta: f64, air: &Air) -> Result<Option<f64>> {
-        let cell = self.grid.cell(morph, Bounds::Error)?;
+        let weights = self.grid.smooth_weights(morph, Bounds::Error)?;
         let mut out: Option<f64> = None;
-        for (n, w) in cell.corners() {
-            if let Some(r) = stall_ratio(&self.nodes[n], alpha, delta, air) {
-                *out.get_or_insert(0.0) += w * r;
+        self.for_each_strip(&weights, alpha, delta, air, |strip| {
+            let (mut top, mut weight) = (0.0, 0.0);
+            for (p, w) in strip.polars {
+                if let Some(c) = cl_max(p, strip.reynolds) {
+                    top += w * c;
+                    weight += w;
+                }
+            }
+            if weight > 0.0 && top > 0.0 {
+                let r = strip.cl / (top / weight);
+                out = Some(out.map_or(r, |o: f64| o.max(r)));
+            }
+        });
+        Ok(out)
+    }
+
+    /// Calls `f` with every strip blended by `weights` at α, δ and `air`.
+    fn for_each_strip(
+        &self,
+        weights: &[(usize, f64)],
+        alpha: f64,
+        delta: f64,
+        air: &Air,
+        mut f: impl FnMut(&Blended<'_>),
+    ) {
+        let per_chord = air.density * air.airspeed / air.viscosity;
+        let count = self.nodes.first().map_or(0, |n| n.strips.len());
+        let mut polars: Vec<(&StripPolar, f64)> = Vec::with_capacity(4);
+        for k in 0..count {
+            let (mut cl, mut chord, mut area) = (0.0, 0.0, 0.0);
+            polars.clear();
+            for &(n, w) in weights {
+                let s = &self.nodes[n].strips[k];
+                cl += w * s.cl(alpha, delta);
+                chord += w * s.chord;
+                area += w * s.area;
+                if let Some(p) = &s.polar {
+                    match polars.iter_mut().find(|(q, _)| same(q, p)) {
+                        Some(slot) => slot.1 += w,
+                        None => polars.push((p, w)),
+                    }
+                }
+            }
+            if !polars.is_empty() {
+                f(&Blended { cl, reynolds: per_chord * chord.max(0.0), area, polars: &polars });
             }
         }
-        Ok(out)
     }
 }
 
-/// A node's profile drag coefficient.
-fn profile(node: &DragNode, alpha: f64, delta: f64, air: &Air) -> f64 {
-    let per_chord = air.density * air.airspeed / air.viscosity;
-    node.strips
-        .iter()
-        .filter_map(|s| s.polar.as_ref().map(|p| s.area * p.drag(s.cl(alpha, delta), per_chord * s.chord).0))
-        .sum()
+/// A strip blended across nodes: its lift coefficient, Reynolds number and area share, and the
+/// nodes' distinct polars with their summed weights.
+struct Blended<'a> {
+    cl: f64,
+    reynolds: f64,
+    area: f64,
+    polars: &'a [(&'a StripPolar, f64)],
 }
 
-/// A node's largest strip lift coefficient over its table's upper end.
-fn stall_ratio(node: &DragNode, alpha: f64, delta: f64, air: &Air) -> Option<f64> {
-    let per_chord = air.density * air.airspeed / air.viscosity;
-    node.strips
-        .iter()
-        .filter_map(|s| match &s.polar {
-            Some(StripPolar::Table { inner, outer, fraction }) => {
-                let re = per_chord * s.chord;
-                let top =
-                    |t: &Option<std::sync::Arc<morph_geometry::PolarTable>>| t.as_ref().map(|t| t.lift_range(re)[1]);
-                let cl_max = match (top(inner), top(outer)) {
-                    (Some(a), Some(b)) => (1.0 - fraction) * a + fraction * b,
-                    (Some(a), None) | (None, Some(a)) => a,
-                    (None, None) => return None,
-                };
-                (cl_max > 0.0).then(|| s.cl(alpha, delta) / cl_max)
-            }
-            _ => None,
-        })
-        .reduce(f64::max)
+/// Whether two strip polars are the same one: the same tables (by identity) at the same fraction,
+/// or equal typed polars.
+fn same(a: &StripPolar, b: &StripPolar) -> bool {
+    let one = |x: &Option<Arc<PolarTable>>, y: &Option<Arc<PolarTable>>| match (x, y) {
+        (Some(x), Some(y)) => Arc::ptr_eq(x, y),
+        (None, None) => true,
+        _ => false,
+    };
+    match (a, b) {
+        (StripPolar::Typed(x), StripPolar::Typed(y)) => x == y,
+        (
+            StripPolar::Table { inner: i1, outer: o1, fraction: f1 },
+            StripPolar::Table { inner: i2, outer: o2, fraction: f2 },
+        ) => one(i1, i2) && one(o1, o2) && f1.to_bits() == f2.to_bits(),
+        _ => false,
+    }
+}
+
+/// A tabulated strip polar's upper attached lift coefficient at `reynolds` (`None` for a typed one).
+fn cl_max(p: &StripPolar, reynolds: f64) -> Option<f64> {
+    let StripPolar::Table { inner, outer, fraction } = p else { return None };
+    let top = |t: &Option<Arc<PolarTable>>| t.as_ref().map(|t| t.lift_range(reynolds)[1]);
+    match (top(inner), top(outer)) {
+        (Some(a), Some(b)) => Some((1.0 - fraction) * a + fraction * b),
+        (Some(a), None) | (None, Some(a)) => Some(a),
+        (None, None) => None,
+    }
 }
 
 #[cfg(test)]
@@ -219,8 +285,7 @@ mod tests {
     use super::*;
     use crate::table::Axis;
     use approx::assert_relative_eq;
-    use morph_geometry::{Cdcl, PolarCurve, PolarTable};
-    use std::sync::Arc;
+    use morph_geometry::{Cdcl, PolarCurve};
 
     fn node(k: f64) -> DragNode {
         let table =

@@ -64,6 +64,48 @@ impl Axis {
 
     /// The cell holding `x` and the fraction across it.
     #[inline]
+    /// The weights of the nodes in the C¹ cubic Hermite interpolant at `x`: on the cell holding
+    /// `x`, the Hermite cubic through its two nodes' values with each node's slope the central
+    /// difference of its neighbours (at an end, the slope of the parabola through the last three
+    /// nodes; on a two-node axis, the straight line). Exact for quadratics on a uniform axis; up to
+    /// four nodes, their weights summing to one.
+    fn hermite(&self, x: f64, bounds: Bounds) -> Result<Vec<(usize, f64)>> {
+        let (i, t) = self.locate(x, bounds)?;
+        let g = &self.values;
+        let n = g.len();
+        // A node's slope as a combination of node values.
+        let slope = |j: usize| -> Vec<(usize, f64)> {
+            if n == 2 {
+                let d = g[1] - g[0];
+                vec![(0, -1.0 / d), (1, 1.0 / d)]
+            } else if j == 0 {
+                let (a, b) = (g[1] - g[0], g[2] - g[1]);
+                vec![(0, -(2.0 * a + b) / (a * (a + b))), (1, (a + b) / (a * b)), (2, -a / (b * (a + b)))]
+            } else if j == n - 1 {
+                let (a, b) = (g[n - 2] - g[n - 3], g[n - 1] - g[n - 2]);
+                vec![(n - 3, b / (a * (a + b))), (n - 2, -(a + b) / (a * b)), (n - 1, (a + 2.0 * b) / (b * (a + b)))]
+            } else {
+                let d = g[j + 1] - g[j - 1];
+                vec![(j - 1, -1.0 / d), (j + 1, 1.0 / d)]
+            }
+        };
+        let h = g[i + 1] - g[i];
+        let (t2, t3) = (t * t, t * t * t);
+        let mut out = vec![(i, 2.0 * t3 - 3.0 * t2 + 1.0), (i + 1, 3.0 * t2 - 2.0 * t3)];
+        for (j, basis) in [(i, t3 - 2.0 * t2 + t), (i + 1, t3 - t2)] {
+            if basis != 0.0 {
+                for (k, c) in slope(j) {
+                    match out.iter_mut().find(|(m, _)| *m == k) {
+                        Some(slot) => slot.1 += h * basis * c,
+                        None => out.push((k, h * basis * c)),
+                    }
+                }
+            }
+        }
+        out.retain(|(_, w)| *w != 0.0);
+        Ok(out)
+    }
+
     fn locate(&self, x: f64, bounds: Bounds) -> Result<(usize, f64)> {
         let grid = &self.values;
         let (lo, hi) = (grid[0], grid[grid.len() - 1]);
@@ -193,6 +235,24 @@ impl Grid {
     }
 }
 
+impl Grid {
+    /// The nodes and weights of the smooth (C¹, tensor-product cubic Hermite) interpolant at a
+    /// morph state ([`Axis`]'s Hermite weights on each axis, multiplied): for quantities whose
+    /// optimum over the shape must not sit at the nodes, as a multilinear interpolant's kinks make
+    /// it. Up to 4ⁿ nodes for n axes.
+    pub fn smooth_weights(&self, morph: &MorphState, bounds: Bounds) -> Result<Vec<(usize, f64)>> {
+        if morph.len() != self.axes.len() {
+            return Err(DynamicsError::MorphDimension { expected: self.axes.len(), found: morph.len() });
+        }
+        let mut out = vec![(0usize, 1.0f64)];
+        for ((axis, &stride), &x) in self.axes.iter().zip(&self.strides).zip(morph.values()) {
+            let w = axis.hermite(x, bounds)?;
+            out = out.iter().flat_map(|&(n, a)| w.iter().map(move |&(k, b)| (n + k * stride, a * b))).collect();
+        }
+        Ok(out)
+    }
+}
+
 /// Tables on one grid, keyed by coefficient and kept sorted by key.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CoefficientTables {
@@ -271,6 +331,19 @@ impl Packed {
         let mut out = node(first).map(|v| w * v);
         for (n, w) in corners {
             for (o, v) in out.iter_mut().zip(node(n)) {
+                *o += w * v;
+            }
+        }
+        out
+    }
+
+    /// The packed values weighted by `weights` (node, weight) — [`Grid::smooth_weights`]' — for
+    /// packs of exactly `N` values.
+    #[inline]
+    pub fn weighted<const N: usize>(&self, weights: &[(usize, f64)]) -> [f64; N] {
+        let mut out = [0.0; N];
+        for &(n, w) in weights {
+            for (o, v) in out.iter_mut().zip(self.node::<N>(n)) {
                 *o += w * v;
             }
         }
@@ -584,6 +657,36 @@ mod tests {
 
     fn two(x: f64, y: f64) -> MorphState {
         MorphState::from([x, y])
+    }
+
+    /// The smooth weights reproduce a quadratic on a uniform axis and a bilinear form across two,
+    /// hold the node values on the nodes, sum to one, and have a slope continuous across a node.
+    #[test]
+    fn smooth_weights_are_exact_for_quadratics_and_c1() {
+        let grid = Grid::new(vec![
+            Axis::new("a", vec![0.0, 0.5, 1.0, 1.5]).unwrap(),
+            Axis::new("b", vec![-1.0, 1.0]).unwrap(),
+        ])
+        .unwrap();
+        let f = |a: f64, b: f64| 1.0 + 2.0 * a - 3.0 * a * a + 0.5 * b + 0.25 * a * b;
+        let nodes: Vec<f64> = grid.node_states().iter().map(|s| f(s.values()[0], s.values()[1])).collect();
+        let at = |a: f64, b: f64| -> f64 {
+            let w = grid.smooth_weights(&two(a, b), Bounds::Error).unwrap();
+            assert_relative_eq!(w.iter().map(|x| x.1).sum::<f64>(), 1.0, epsilon = 1e-12);
+            w.iter().map(|&(n, x)| x * nodes[n]).sum()
+        };
+        for (a, b) in [(0.0, -1.0), (0.2, 0.3), (0.75, -0.6), (1.3, 1.0), (1.5, 0.1)] {
+            assert_relative_eq!(at(a, b), f(a, b), epsilon = 1e-12);
+        }
+        // C¹ for data that is no quadratic: the slope's two one-sided limits at a node agree.
+        let g: Vec<f64> = grid.node_states().iter().map(|s| (3.0 * s.values()[0]).sin()).collect();
+        let smooth = |a: f64| -> f64 {
+            grid.smooth_weights(&two(a, 0.0), Bounds::Error).unwrap().iter().map(|&(n, x)| x * g[n]).sum()
+        };
+        let h = 1e-6;
+        let (left, right) = ((smooth(0.5) - smooth(0.5 - h)) / h, (smooth(0.5 + h) - smooth(0.5)) / h);
+        assert_relative_eq!(left, right, epsilon = 1e-4);
+        assert!(grid.smooth_weights(&two(2.0, 0.0), Bounds::Error).is_err());
     }
 
     /// The thesis's SURFACES tables, the built-in aircraft's.

@@ -780,6 +780,29 @@ pub struct PropulsionDefinition {
     pub thrust_per_speed: f64,
 }
 
+/// The energy an aircraft carries, for its range and endurance. In a file,
+/// `{"battery": {"energy": 1.8e5, "efficiency": 0.6}}` or `{"fuel": {"mass": 0.3, "tsfc": 3e-5}}`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case", deny_unknown_fields))]
+pub enum EnergyDefinition {
+    /// A battery: the power it delivers times the efficiency chain (motor, controller,
+    /// propeller) is the flight's power $DV$.
+    Battery {
+        /// Usable energy, J (3600 J per W·h).
+        energy: f64,
+        /// Battery-to-thrust-power efficiency, from 0 to 1.
+        efficiency: f64,
+    },
+    /// Fuel burnt at a thrust-specific rate (Breguet's model).
+    Fuel {
+        /// Usable fuel mass, kg, included in the mass layout.
+        mass: f64,
+        /// Thrust-specific fuel consumption, kg/(N·s).
+        tsfc: f64,
+    },
+}
+
 /// Where the reference area, chord and span come from.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -845,6 +868,9 @@ pub struct AircraftDefinition {
     /// Propulsion.
     #[cfg_attr(feature = "serde", serde(default))]
     pub propulsion: PropulsionDefinition,
+    /// The energy on board, for range and endurance.
+    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
+    pub energy: Option<EnergyDefinition>,
     /// Profile (zero-lift) drag coefficient added to the solver's induced drag.
     #[cfg_attr(feature = "serde", serde(default))]
     pub cd0: f64,
@@ -1081,7 +1107,19 @@ impl AircraftDefinition {
         if let Some((name, _)) = self.coefficients.iter().find(|(_, v)| !v.is_finite()) {
             return Err(invalid(&format!("coefficients.{name}"), "must be finite"));
         }
-        Ok(())
+        match self.energy {
+            Some(EnergyDefinition::Battery { energy, efficiency })
+                if !(energy.is_finite() && energy > 0.0 && efficiency > 0.0 && efficiency <= 1.0) =>
+            {
+                Err(invalid("energy.battery", "needs a positive energy and an efficiency in (0, 1]"))
+            }
+            Some(EnergyDefinition::Fuel { mass, tsfc })
+                if !(mass.is_finite() && mass > 0.0 && tsfc.is_finite() && tsfc > 0.0) =>
+            {
+                Err(invalid("energy.fuel", "needs a positive fuel mass and specific consumption"))
+            }
+            _ => Ok(()),
+        }
     }
 
     /// What is legal but suspicious in a valid definition, as sentences naming the field: at the

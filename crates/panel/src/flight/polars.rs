@@ -18,7 +18,7 @@ use morph_dynamics_core::atmosphere::isa;
 use morph_geometry::definition::{AircraftDefinition, PolarModel};
 use morph_geometry::{Aircraft, Airfoil, PolarCurve, PolarTable, SectionPolar};
 use nalgebra::Vector3;
-use std::sync::{Arc, OnceLock};
+use std::sync::{Arc, Mutex, OnceLock};
 
 /// The thinnest section a computed polar takes, as a fraction of the chord: a thinner one (a flat
 /// plate, which the lattice models as a camber line) has no surface for a boundary layer.
@@ -122,6 +122,26 @@ pub fn surface_polars(
         .collect()
 }
 
+/// The table of `polars`, one shared value per set of polars for the life of the process, so
+/// that shapes with the same section share their table (the drag tables blend strips of one
+/// table once).
+fn shared_table(polars: &[Arc<Polar>]) -> Result<Arc<PolarTable>> {
+    /// Each set of polars (by identity) with its table.
+    type Tables = Mutex<Vec<(Vec<Arc<Polar>>, Arc<PolarTable>)>>;
+    static TABLES: OnceLock<Tables> = OnceLock::new();
+    let tables = TABLES.get_or_init(Default::default);
+    let poisoned = || PanelError::Section("the polar tables' cache is poisoned".into());
+    let found = tables.lock().map_err(|_| poisoned())?.iter().find_map(|(key, t)| {
+        (key.len() == polars.len() && key.iter().zip(polars).all(|(a, b)| Arc::ptr_eq(a, b))).then(|| t.clone())
+    });
+    if let Some(t) = found {
+        return Ok(t);
+    }
+    let t = Arc::new(table(polars)?);
+    tables.lock().map_err(|_| poisoned())?.push((polars.to_vec(), t.clone()));
+    Ok(t)
+}
+
 /// The definition's geometry at parameter values `p` about `reference_point`
 /// ([`AircraftDefinition::geometry`]) with each computed polar's table given to its surface's
 /// sections.
@@ -130,8 +150,9 @@ pub fn geometry(definition: &AircraftDefinition, p: &[f64], reference_point: Vec
     let polars = surface_polars(definition, &geometry, shared_cache())?;
     for (surface, polars) in geometry.surfaces.iter_mut().zip(polars) {
         if let Some(polars) = polars {
-            let t = table(&polars).map_err(|e| PanelError::Section(format!("surface {}: {e}", surface.wing.name)))?;
-            surface.wing = surface.wing.clone().with_polar(Some(SectionPolar::Table(Arc::new(t))));
+            let t = shared_table(&polars)
+                .map_err(|e| PanelError::Section(format!("surface {}: {e}", surface.wing.name)))?;
+            surface.wing = surface.wing.clone().with_polar(Some(SectionPolar::Table(t)));
         }
     }
     Ok(geometry)

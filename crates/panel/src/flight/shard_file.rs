@@ -7,12 +7,12 @@
 //! ```text
 //! # morph-dynamics database, format 1
 //! # aircraft: swept glider
-//! # definition: 197f543c72f97f43
+//! # definition: 23c5741d6595d03f
 //! # grid: ce1c0762c901a3ad (27 nodes: span 3, sweep 3, dihedral 3)
 //! # options: 32cf32a6da8adfc1 (vlm, alpha 0.03490658503988659 rad, mach 0.0)
 //! # nodes: 9 to 18 of 27
 //! node,span,sweep,dihedral,CL0,CL_alpha,…
-//! 9,5e-1,0e0,0e0,1.8398027720289828e-1,5.30444627481198e0,…
+//! 9,5e-1,0e0,0e0,1.8398027720289817e-1,5.304446274811977e0,…
 //! ```
 //!
 //! - `definition`, `grid` and `options` are fingerprints (64-bit FNV-1a, as 16 hexadecimal digits)
