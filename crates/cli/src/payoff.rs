@@ -34,6 +34,7 @@ use crate::{write, Result};
 use clap::Args;
 use morph_dynamics::control::optimal::{Constraints, Evaluation, OptimalShape, ShapeProblem};
 use morph_dynamics::control::performance::{endurance_and_range, leg_use, weight};
+use morph_dynamics::control::speed_change::{fly_speed_change, SpeedProfile};
 use morph_dynamics::control::ControlError;
 use morph_dynamics::dynamics::aero::TableAero;
 use morph_dynamics::geometry::definition::{AircraftDefinition, ComputedPolar, EnergyDefinition, PolarModel};
@@ -159,6 +160,21 @@ pub fn model(def: &AircraftDefinition, progress: &(dyn Fn(usize, usize) + Sync))
     let tables = database::build(def, &grid, &database::DatabaseOptions::default(), progress)?;
     let drag = drag::build(def, &grid, progress)?;
     Ok(TableAero::from_definition(def, tables)?.with_drag(Arc::new(drag)).smooth())
+}
+
+/// The shape of a schedule (speeds increasing, each with its parameter values) at `speed`: linear
+/// between its speeds, its end shapes held beyond them.
+pub fn interpolate_shape(schedule: &[(f64, Vec<f64>)], speed: f64) -> Vec<f64> {
+    let k = schedule.partition_point(|(v, _)| *v <= speed);
+    if k == 0 {
+        return schedule[0].1.clone();
+    }
+    if k == schedule.len() {
+        return schedule[k - 1].1.clone();
+    }
+    let ((v0, a), (v1, b)) = (&schedule[k - 1], &schedule[k]);
+    let f = (speed - v0) / (v1 - v0);
+    a.iter().zip(b).map(|(x, y)| x + (y - x) * f).collect()
 }
 
 /// A file name's form of a surface or shape name.
@@ -384,7 +400,67 @@ pub fn run(args: &PayoffArgs) -> Result<()> {
         write(&out.join("range_endurance.csv"), &csv)?;
     }
 
-    // 7. Figures.
+    // 7. The speed change flown: loiter to dash and back, the shape following the measured airspeed.
+    let slowest = legs.iter().map(|l| l.speed).fold(f64::INFINITY, f64::min);
+    let fastest = legs.iter().map(|l| l.speed).fold(0.0, f64::max);
+    let by_name = |name: &str| legs.iter().find(|l| l.name == name).map(|l| l.speed);
+    let (low, high) = (by_name("loiter").unwrap_or(slowest), by_name("dash").unwrap_or(fastest));
+    let profile =
+        SpeedProfile { low, high, start: 10.0, ramp: 60.0, hold: 60.0, duration: 240.0, altitude: def.cruise.altitude };
+    let scheduled: Vec<(f64, Vec<f64>)> =
+        schedule.iter().flatten().map(|o| (o.airspeed, o.evaluation.values.clone())).collect();
+    let optimal_shape = |speed: f64| -> morph_dynamics::control::Result<Vec<f64>> {
+        let leg_problem = &problem;
+        match scheduled.len() {
+            0 => Ok(leg_problem.optimum(speed, per_axis)?.evaluation.values),
+            _ => Ok(interpolate_shape(&scheduled, speed)),
+        }
+    };
+    let mut flights = Vec::new();
+    if high > low {
+        let started = Instant::now();
+        let morphing = fly_speed_change(&def, &&aero, &optimal_shape, &profile)?;
+        let fixed_flight = fly_speed_change(&def, &&aero, &|_| Ok(fixed.clone()), &profile)?;
+        eprintln!(
+            "speed change {low:.1} to {high:.1} m/s and back: flown in {:.2} s ({} and {} iterations of the morph's path)",
+            started.elapsed().as_secs_f64(),
+            morphing.iterations,
+            fixed_flight.iterations
+        );
+        morphing.history.write_csv(&out.join("flight.csv"))?;
+        fixed_flight.history.write_csv(&out.join("flight_fixed.csv"))?;
+        let drawn = |h: &morph_dynamics::dynamics::history::TimeHistory, channel: &str| -> Vec<(f64, f64)> {
+            let t = h.channel("t_s").unwrap_or_default();
+            t.into_iter().zip(h.channel(channel).unwrap_or_default()).collect()
+        };
+        let series = vec![
+            Series { label: "commanded".into(), points: drawn(&morphing.history, "V_command_mps"), dashed: true },
+            Series { label: "morphing".into(), points: drawn(&morphing.history, "V_mps"), dashed: false },
+            Series { label: "best fixed shape".into(), points: drawn(&fixed_flight.history, "V_mps"), dashed: false },
+        ];
+        line_plot(
+            &out.join("flight.png"),
+            &format!("{}: loiter to dash and back", def.name),
+            "t (s)",
+            "V (m/s)",
+            &series,
+            false,
+        )
+        .map_err(|e| crate::Error::Figure(e.to_string()))?;
+        let efficiency = match def.energy {
+            Some(EnergyDefinition::Battery { efficiency, .. }) => efficiency,
+            _ => 1.0,
+        };
+        let mut csv = String::from("case,thrust_work_J,battery_energy_J,saving_percent\n");
+        for (label, f) in [("morphing", &morphing), ("best_fixed", &fixed_flight)] {
+            let saving = 100.0 * (fixed_flight.thrust_work - f.thrust_work) / fixed_flight.thrust_work;
+            let _ = writeln!(csv, "{label},{:.4},{:.4},{saving:.3}", f.thrust_work, f.thrust_work / efficiency);
+        }
+        write(&out.join("flight_energy.csv"), &csv)?;
+        flights.push((morphing.thrust_work, fixed_flight.thrust_work));
+    }
+
+    // 8. Figures.
     line_plot(
         &out.join("drag_polars.png"),
         &format!("{}: trimmed drag polars", def.name),
@@ -433,6 +509,13 @@ pub fn run(args: &PayoffArgs) -> Result<()> {
         total_distance,
         100.0 * (total_fixed - total_morphing) / total_fixed
     );
+    for (morphing, fixed) in flights {
+        println!(
+            "{}: speed change flown with the holds: thrust work {morphing:.1} J morphing, {fixed:.1} J fixed ({:+.2} %)",
+            def.name,
+            100.0 * (fixed - morphing) / fixed
+        );
+    }
     eprintln!("payoff: {:.1} s", clock.elapsed().as_secs_f64());
     Ok(())
 }

@@ -37,6 +37,7 @@ pub mod performance;
 pub mod place;
 pub mod sas;
 pub mod six_dof;
+pub mod speed_change;
 pub mod trim;
 
 pub use error::{ControlError, Result};

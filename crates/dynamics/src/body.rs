@@ -187,6 +187,9 @@ pub fn check_inertia(part: &str, inertia: &Matrix3<f64>) -> Result<()> {
 }
 
 /// How a part's centre moves relative to the body.
+// A moving part's schedules can be paths of many segments (a kilobyte each); the parts are few,
+// built once and read in place, so the fixed variant's spare room costs nothing that matters.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum Motion {
     /// Fixed at a point, m.

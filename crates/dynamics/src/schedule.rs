@@ -56,10 +56,12 @@ pub struct Sample {
     pub acceleration: f64,
 }
 
-/// A morph parameter's course in time: constant before `start`, moving from `from` to `to` over
-/// `duration` seconds with the given profile, constant after.
+/// The most transitions one [`Schedule`] strings together ([`Schedule::path`]).
+pub const MAX_SEGMENTS: usize = 24;
+
+/// One transition: from `from` to `to` over `duration` seconds from `start`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Schedule {
+struct Segment {
     from: f64,
     to: f64,
     start: f64,
@@ -67,42 +69,11 @@ pub struct Schedule {
     profile: Profile,
 }
 
-impl Schedule {
-    /// A parameter held at zero.
-    pub const STILL: Schedule = Schedule { from: 0.0, to: 0.0, start: 0.0, duration: 1.0, profile: Profile::Linear };
+impl Segment {
+    const STILL: Segment = Segment { from: 0.0, to: 0.0, start: 0.0, duration: 1.0, profile: Profile::Linear };
 
-    /// A parameter that never moves.
-    pub fn constant(value: f64) -> Result<Self> {
-        Ok(Self {
-            from: finite("schedule value", value)?,
-            to: value,
-            start: 0.0,
-            duration: 1.0,
-            profile: Profile::Linear,
-        })
-    }
-
-    /// A transition from `from` to `to` between `start` and `end` (s).
-    pub fn transition(from: f64, to: f64, start: f64, end: f64, profile: Profile) -> Result<Self> {
-        for (name, v) in
-            [("schedule from", from), ("schedule to", to), ("schedule start", start), ("schedule end", end)]
-        {
-            finite(name, v)?;
-        }
-        if end <= start {
-            return Err(DynamicsError::Backwards { start, end });
-        }
-        Ok(Self { from, to, start, duration: end - start, profile })
-    }
-
-    /// The thesis's linear ramp.
-    pub fn ramp(from: f64, to: f64, start: f64, end: f64) -> Result<Self> {
-        Self::transition(from, to, start, end, Profile::Linear)
-    }
-
-    /// Value, rate and acceleration at time `t`.
     #[inline]
-    pub fn at(&self, t: f64) -> Sample {
+    fn at(&self, t: f64) -> Sample {
         let tau = (t - self.start) / self.duration;
         let change = self.to - self.from;
         if change == 0.0 || tau <= 0.0 {
@@ -118,19 +89,92 @@ impl Schedule {
             acceleration: change * dds / self.duration.powi(2),
         }
     }
+}
+
+/// A morph parameter's course in time: constant before its first transition, moving through its
+/// transitions one after another (each from where the last ended, over its own interval, with the
+/// given profile), constant after the last. Most schedules are one transition
+/// ([`Schedule::transition`]); a path through several values is [`Schedule::path`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Schedule {
+    segments: [Segment; MAX_SEGMENTS],
+    count: usize,
+}
+
+impl Schedule {
+    /// A parameter held at zero.
+    pub const STILL: Schedule = Schedule { segments: [Segment::STILL; MAX_SEGMENTS], count: 1 };
+
+    fn one(segment: Segment) -> Self {
+        let mut segments = [Segment::STILL; MAX_SEGMENTS];
+        segments[0] = segment;
+        Self { segments, count: 1 }
+    }
+
+    /// A parameter that never moves.
+    pub fn constant(value: f64) -> Result<Self> {
+        let v = finite("schedule value", value)?;
+        Ok(Self::one(Segment { from: v, to: v, start: 0.0, duration: 1.0, profile: Profile::Linear }))
+    }
+
+    /// A transition from `from` to `to` between `start` and `end` (s).
+    pub fn transition(from: f64, to: f64, start: f64, end: f64, profile: Profile) -> Result<Self> {
+        for (name, v) in
+            [("schedule from", from), ("schedule to", to), ("schedule start", start), ("schedule end", end)]
+        {
+            finite(name, v)?;
+        }
+        if end <= start {
+            return Err(DynamicsError::Backwards { start, end });
+        }
+        Ok(Self::one(Segment { from, to, start, duration: end - start, profile }))
+    }
+
+    /// The thesis's linear ramp.
+    pub fn ramp(from: f64, to: f64, start: f64, end: f64) -> Result<Self> {
+        Self::transition(from, to, start, end, Profile::Linear)
+    }
+
+    /// A path through `knots` (time, value), times strictly increasing: a transition with
+    /// `profile` between each pair (with [`Profile::Smoothstep`] and the others that start and
+    /// end at rest, the rate is continuous and zero at every knot). At least two knots and at most
+    /// [`MAX_SEGMENTS`] + 1.
+    pub fn path(knots: &[(f64, f64)], profile: Profile) -> Result<Self> {
+        if knots.len() < 2 || knots.len() > MAX_SEGMENTS + 1 {
+            return Err(DynamicsError::OutOfRange {
+                name: "schedule knots",
+                value: knots.len() as f64,
+                valid: "2 to MAX_SEGMENTS + 1",
+            });
+        }
+        let mut segments = [Segment::STILL; MAX_SEGMENTS];
+        for (slot, pair) in segments.iter_mut().zip(knots.windows(2)) {
+            let [(t0, v0), (t1, v1)] = [pair[0], pair[1]];
+            *slot = Self::transition(v0, v1, t0, t1, profile)?.segments[0];
+        }
+        Ok(Self { segments, count: knots.len() - 1 })
+    }
+
+    /// Value, rate and acceleration at time `t`.
+    #[inline]
+    pub fn at(&self, t: f64) -> Sample {
+        let segments = &self.segments[..self.count];
+        let k = segments.partition_point(|s| s.start <= t);
+        segments[k.saturating_sub(1)].at(t)
+    }
 
     /// The schedule of $a + b\,s(t)$: the same course in time, its values scaled and offset.
-    pub fn affine(self, offset: f64, scale: f64) -> Result<Self> {
-        Ok(Self {
-            from: finite("schedule offset", offset)? + finite("schedule scale", scale)? * self.from,
-            to: offset + scale * self.to,
-            ..self
-        })
+    pub fn affine(mut self, offset: f64, scale: f64) -> Result<Self> {
+        let (offset, scale) = (finite("schedule offset", offset)?, finite("schedule scale", scale)?);
+        for s in &mut self.segments[..self.count] {
+            (s.from, s.to) = (offset + scale * s.from, offset + scale * s.to);
+        }
+        Ok(self)
     }
 
     /// The final value.
     pub fn end_value(&self) -> f64 {
-        self.to
+        self.segments[self.count - 1].to
     }
 }
 
@@ -167,5 +211,29 @@ mod tests {
         }
         let q = Schedule::transition(0.0, 1.0, 0.0, 1.0, Profile::Quintic).unwrap();
         assert_relative_eq!(q.at(1e-9).acceleration, 0.0, epsilon = 1e-6);
+    }
+
+    /// A path passes through its knots at rest, holds its ends, and is each segment's transition
+    /// between them.
+    #[test]
+    fn a_path_through_knots() {
+        let knots = [(1.0, 0.0), (3.0, 2.0), (4.0, 1.0), (6.0, 1.5)];
+        let p = Schedule::path(&knots, Profile::Smoothstep).unwrap();
+        for (t, v) in knots {
+            assert_relative_eq!(p.at(t).value, v, epsilon = 1e-12);
+            assert_relative_eq!(p.at(t).rate, 0.0, epsilon = 1e-12);
+        }
+        assert_relative_eq!(p.at(0.0).value, 0.0);
+        assert_relative_eq!(p.at(9.0).value, 1.5);
+        assert_relative_eq!(p.end_value(), 1.5);
+        let middle = Schedule::transition(2.0, 1.0, 3.0, 4.0, Profile::Smoothstep).unwrap();
+        assert_relative_eq!(p.at(3.3).value, middle.at(3.3).value, epsilon = 1e-12);
+        assert_relative_eq!(
+            p.affine(1.0, 2.0).unwrap().at(3.3).value,
+            1.0 + 2.0 * middle.at(3.3).value,
+            epsilon = 1e-12
+        );
+        assert!(Schedule::path(&[(0.0, 1.0)], Profile::Linear).is_err());
+        assert!(Schedule::path(&[(0.0, 1.0), (0.0, 2.0)], Profile::Linear).is_err());
     }
 }
