@@ -11,7 +11,8 @@
 //! * `polars_<surface>.csv`: `alpha_deg,Re,cl,cd,cm,x_tr_upper,x_tr_lower,valid`, each computed
 //!   polar of the default shape at every Reynolds number of its table;
 //! * `performance_<shape>.csv`: `V,CL,CD,L_over_D,power_W,elevator_deg`, the level trims of a fixed
-//!   shape at every speed it trims at; the shapes are `default`, `best_fixed` and each
+//!   shape at every speed it trims at with every section below its maximum lift (power required:
+//!   the engine's limit is not applied); the shapes are `default`, `best_fixed` and each
 //!   parameter at its `<name>_min` and `<name>_max` (the others at their defaults);
 //! * `optimal_schedule.csv`: `V,<parameters>,CD,L_over_D,power_W,saving_percent,binding_constraint`,
 //!   the best shape at each speed, its saving in power against the best fixed shape there, and the
@@ -20,6 +21,13 @@
 //!   each leg flown at its optimal shape and at the best fixed shape, the energy (J, battery or
 //!   thrust work) or fuel (kg) each uses, and a `total` row;
 //! * `range_endurance.csv` (with an `energy` model in the file): `shape,range_m,range_speed,endurance_s,endurance_speed`;
+//! * `flight.csv`, `flight_fixed.csv`, `flight_energy.csv` (`case,thrust_work_J,battery_energy_J,saving_percent`),
+//!   `flight.png`: a speed change from the loiter leg's speed to the dash leg's and back, flown in six
+//!   degrees of freedom under the altitude hold and a speed loop, the shape following the measured
+//!   airspeed through the optimal schedule, and at the best fixed shape
+//!   ([`morph_dynamics::control::speed_change`]);
+//! * `claims.md`: the drag breakdown at each leg's speed (optimal and best fixed), the mission's and
+//!   the speed change's energy, as Markdown tables;
 //! * `drag_polars.png`, `optimal_schedule.png`, `power.png`.
 //!
 //! The mission file is JSON, `{"legs": [{"name": "cruise", "speed": 18, "distance": 10000}, …]}`,
@@ -33,7 +41,7 @@
 use crate::{write, Result};
 use clap::Args;
 use morph_dynamics::control::optimal::{Constraints, Evaluation, OptimalShape, ShapeProblem};
-use morph_dynamics::control::performance::{endurance_and_range, leg_use, weight};
+use morph_dynamics::control::performance::{endurance_and_range, leg_use, weight, PerformancePoint};
 use morph_dynamics::control::speed_change::{fly_speed_change, SpeedProfile};
 use morph_dynamics::control::ControlError;
 use morph_dynamics::dynamics::aero::TableAero;
@@ -177,6 +185,11 @@ pub fn interpolate_shape(schedule: &[(f64, Vec<f64>)], speed: f64) -> Vec<f64> {
     a.iter().zip(b).map(|(x, y)| x + (y - x) * f).collect()
 }
 
+/// The worker threads the schedule's speeds share.
+fn rayon_threads() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
 /// A file name's form of a surface or shape name.
 fn file_name(name: &str) -> String {
     name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' { c } else { '_' }).collect()
@@ -257,9 +270,12 @@ pub fn run(args: &PayoffArgs) -> Result<()> {
     let fixed_at_legs = problem.best_fixed(&weighted, per_axis)?;
     let fixed = fixed_at_legs[0].values.clone();
     let fixed_time = started.elapsed().as_secs_f64();
+    let evaluations: usize = schedule.iter().flatten().map(|o| o.evaluations).sum();
     eprintln!(
-        "optimal schedule: {} speeds in {schedule_time:.2} s; best fixed shape in {fixed_time:.2} s",
-        speeds.len()
+        "optimal schedule: {} speeds in {schedule_time:.2} s ({evaluations} shapes trimmed, {:.2} ms each on {} threads); best fixed shape in {fixed_time:.2} s",
+        speeds.len(),
+        1e3 * schedule_time * rayon_threads() as f64 / evaluations.max(1) as f64,
+        rayon_threads()
     );
     let fixed_at: Vec<Evaluation> = speeds.iter().map(|&s| problem.evaluate(&fixed, s)).collect();
     let mut csv = format!("V,{},CD,L_over_D,power_W,saving_percent,binding_constraint\n", names.join(","));
@@ -301,14 +317,16 @@ pub fn run(args: &PayoffArgs) -> Result<()> {
         }
     }
     let mut polar_series = Vec::new();
-    let mut power_series = Vec::new();
+    let optimum_points: Vec<(f64, f64)> = schedule.iter().flatten().map(|o| (o.airspeed, o.point().power)).collect();
+    let mut power_series = vec![Series { label: "morphing (optimal)".into(), points: optimum_points, dashed: false }];
     for (label, values) in &shapes {
         let mut csv = String::from("V,CL,CD,L_over_D,power_W,elevator_deg\n");
         let mut polar_points = Vec::new();
         let mut power_points = Vec::new();
         for &s in &speeds {
             let e = problem.evaluate(values, s);
-            let Some(p) = e.point else { continue };
+            // Trimmed with every section attached (the engine's limit aside: power required).
+            let Some(p) = e.point.filter(|p| p.stall_ratio.is_none_or(|r| r <= 1.0)) else { continue };
             let _ = writeln!(
                 csv,
                 "{s:.4},{:.6},{:.6},{:.4},{:.4},{:.4}",
@@ -323,10 +341,8 @@ pub fn run(args: &PayoffArgs) -> Result<()> {
         }
         write(&out.join(format!("performance_{}.csv", file_name(label))), &csv)?;
         polar_series.push(Series { label: label.clone(), points: polar_points, dashed: false });
-        power_series.push(Series { label: label.clone(), points: power_points, dashed: true });
+        power_series.push(Series { label: label.clone(), points: power_points, dashed: false });
     }
-    let optimum_points: Vec<(f64, f64)> = schedule.iter().flatten().map(|o| (o.airspeed, o.point().power)).collect();
-    power_series.push(Series { label: "morphing (optimal)".into(), points: optimum_points, dashed: false });
 
     // 5. The mission.
     let energy = def.energy.unwrap_or(EnergyDefinition::Battery { energy: 1.0, efficiency: 1.0 });
@@ -338,14 +354,39 @@ pub fn run(args: &PayoffArgs) -> Result<()> {
         "leg,V,altitude_m,duration_s,distance_m,climb_rate,power_morphing_W,power_fixed_W,use_morphing,use_fixed,unit,saving_percent\n",
     );
     let (mut total_morphing, mut total_fixed, mut total_time, mut total_distance) = (0.0, 0.0, 0.0, 0.0);
+    let mut claims = format!(
+        "| aircraft | leg | V (m/s) | shape | {} | CD | CD induced | CD profile | CD constant | power (W) |\n|---|---|---|---|{}---|---|---|---|---|\n",
+        names.join(" | "),
+        "---|".repeat(names.len())
+    );
+    let claim = |claims: &mut String, leg: &Leg, label: &str, values: &[f64], p: &PerformancePoint| {
+        let cells: Vec<String> = values.iter().map(|v| format!("{v:.3}")).collect();
+        let _ = writeln!(
+            claims,
+            "| {} | {} | {:.2} | {label} | {} | {:.4} | {:.4} | {:.4} | {:.4} | {:.2} |",
+            def.name,
+            leg.name,
+            leg.speed,
+            cells.join(" | "),
+            p.cd,
+            p.drag.induced,
+            p.drag.profile,
+            p.drag.constant,
+            p.power
+        );
+    };
     for (leg, fx) in legs.iter().zip(&fixed_at_legs) {
         let leg_problem = ShapeProblem::new(&def, &aero, leg.altitude, Constraints::default())?;
         let optimum = leg_problem.optimum(leg.speed, per_axis).map_err(|e| format!("mission leg {}: {e}", leg.name))?;
         let fixed_point = leg_problem.evaluate(&fx.values, leg.speed).point;
         let w = weight(&problem.aircraft(&optimum.evaluation.values)?);
         let used = leg_use(&energy, optimum.point(), leg.climb_rate, w, leg.duration);
+        claim(&mut claims, leg, "optimal", &optimum.evaluation.values, optimum.point());
         let (fixed_power, fixed_used) = match fixed_point {
-            Some(p) => (p.power, leg_use(&energy, &p, leg.climb_rate, w, leg.duration)),
+            Some(p) => {
+                claim(&mut claims, leg, "best fixed", &fx.values, &p);
+                (p.power, leg_use(&energy, &p, leg.climb_rate, w, leg.duration))
+            }
             None => (f64::NAN, f64::NAN),
         };
         total_morphing += used;
@@ -371,6 +412,12 @@ pub fn run(args: &PayoffArgs) -> Result<()> {
         100.0 * (total_fixed - total_morphing) / total_fixed
     );
     write(&out.join("mission.csv"), &csv)?;
+    let _ = write!(
+        claims,
+        "\n| aircraft | mission (s) | morphing ({unit}) | best fixed ({unit}) | saving (%) |\n|---|---|---|---|---|\n| {} | {total_time:.0} | {total_morphing:.4e} | {total_fixed:.4e} | {:.2} |\n",
+        def.name,
+        100.0 * (total_fixed - total_morphing) / total_fixed
+    );
 
     // 6. Range and endurance on the file's energy.
     if let Some(energy) = def.energy {
@@ -421,11 +468,14 @@ pub fn run(args: &PayoffArgs) -> Result<()> {
         let started = Instant::now();
         let morphing = fly_speed_change(&def, &&aero, &optimal_shape, &profile)?;
         let fixed_flight = fly_speed_change(&def, &&aero, &|_| Ok(fixed.clone()), &profile)?;
+        let flown = profile.duration * (morphing.iterations + fixed_flight.iterations) as f64;
+        let wall = started.elapsed().as_secs_f64();
         eprintln!(
-            "speed change {low:.1} to {high:.1} m/s and back: flown in {:.2} s ({} and {} iterations of the morph's path)",
-            started.elapsed().as_secs_f64(),
+            "speed change {low:.1} to {high:.1} m/s and back: {} and {} flights of {:.0} s in {wall:.2} s ({:.0} times real time)",
             morphing.iterations,
-            fixed_flight.iterations
+            fixed_flight.iterations,
+            profile.duration,
+            flown / wall
         );
         morphing.history.write_csv(&out.join("flight.csv"))?;
         fixed_flight.history.write_csv(&out.join("flight_fixed.csv"))?;
@@ -457,8 +507,18 @@ pub fn run(args: &PayoffArgs) -> Result<()> {
             let _ = writeln!(csv, "{label},{:.4},{:.4},{saving:.3}", f.thrust_work, f.thrust_work / efficiency);
         }
         write(&out.join("flight_energy.csv"), &csv)?;
+        let _ = write!(
+            claims,
+            "\n| aircraft | speed change (m/s) | morphing (J) | best fixed (J) | saving (%) |\n|---|---|---|---|---|\n| {} | {low:.2} to {high:.2} | {:.1} | {:.1} | {:.2} |\n",
+            def.name,
+            morphing.thrust_work,
+            fixed_flight.thrust_work,
+            100.0 * (fixed_flight.thrust_work - morphing.thrust_work) / fixed_flight.thrust_work
+        );
         flights.push((morphing.thrust_work, fixed_flight.thrust_work));
     }
+
+    write(&out.join("claims.md"), &claims)?;
 
     // 8. Figures.
     line_plot(
