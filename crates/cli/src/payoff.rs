@@ -185,6 +185,11 @@ pub fn interpolate_shape(schedule: &[(f64, Vec<f64>)], speed: f64) -> Vec<f64> {
     a.iter().zip(b).map(|(x, y)| x + (y - x) * f).collect()
 }
 
+/// A line plot of `series` written to `path`.
+fn plot(path: &Path, title: &str, x: &str, y: &str, series: &[Series]) -> Result<()> {
+    line_plot(path, title, x, y, series, false).map_err(|e| crate::Error::Figure(e.to_string()))
+}
+
 /// The worker threads the schedule's speeds share.
 fn rayon_threads() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
@@ -222,22 +227,11 @@ pub fn run(args: &PayoffArgs) -> Result<()> {
     let geometry = def.geometry(&defaults, def.centre_of_gravity(&defaults)?)?;
     for (surface, polars) in def.surfaces.iter().zip(polars::surface_polars(&def, &geometry, polars::shared_cache())?) {
         let Some(polars) = polars else { continue };
-        let mut csv = String::from("alpha_deg,Re,cl,cd,cm,x_tr_upper,x_tr_lower,valid\n");
-        for polar in &polars {
-            for p in &polar.points {
-                let _ = writeln!(
-                    csv,
-                    "{:.4},{:.6e},{:.6},{:.6},{:.6},{:.5},{:.5},{}",
-                    p.alpha.to_degrees(),
-                    polar.reynolds,
-                    p.cl,
-                    p.cd,
-                    p.cm,
-                    p.x_transition_upper,
-                    p.x_transition_lower,
-                    p.valid
-                );
-            }
+        // Each Reynolds number's rows under one header.
+        let mut csv = String::new();
+        for (k, polar) in polars.iter().enumerate() {
+            let rows = polar.to_csv_with_reynolds();
+            csv.push_str(if k == 0 { &rows } else { rows.split_once('\n').map_or("", |(_, r)| r) });
         }
         write(&out.join(format!("polars_{}.csv", file_name(&surface.name))), &csv)?;
     }
@@ -456,10 +450,10 @@ pub fn run(args: &PayoffArgs) -> Result<()> {
         SpeedProfile { low, high, start: 10.0, ramp: 60.0, hold: 60.0, duration: 240.0, altitude: def.cruise.altitude };
     let scheduled: Vec<(f64, Vec<f64>)> =
         schedule.iter().flatten().map(|o| (o.airspeed, o.evaluation.values.clone())).collect();
+    // The schedule's shape at a speed (the optimum solved there if no speed of the schedule flies).
     let optimal_shape = |speed: f64| -> morph_dynamics::control::Result<Vec<f64>> {
-        let leg_problem = &problem;
         match scheduled.len() {
-            0 => Ok(leg_problem.optimum(speed, per_axis)?.evaluation.values),
+            0 => Ok(problem.optimum(speed, per_axis)?.evaluation.values),
             _ => Ok(interpolate_shape(&scheduled, speed)),
         }
     };
@@ -488,15 +482,7 @@ pub fn run(args: &PayoffArgs) -> Result<()> {
             Series { label: "morphing".into(), points: drawn(&morphing.history, "V_mps"), dashed: false },
             Series { label: "best fixed shape".into(), points: drawn(&fixed_flight.history, "V_mps"), dashed: false },
         ];
-        line_plot(
-            &out.join("flight.png"),
-            &format!("{}: loiter to dash and back", def.name),
-            "t (s)",
-            "V (m/s)",
-            &series,
-            false,
-        )
-        .map_err(|e| crate::Error::Figure(e.to_string()))?;
+        plot(&out.join("flight.png"), &format!("{}: loiter to dash and back", def.name), "t (s)", "V (m/s)", &series)?;
         let efficiency = match def.energy {
             Some(EnergyDefinition::Battery { efficiency, .. }) => efficiency,
             _ => 1.0,
@@ -521,24 +507,8 @@ pub fn run(args: &PayoffArgs) -> Result<()> {
     write(&out.join("claims.md"), &claims)?;
 
     // 8. Figures.
-    line_plot(
-        &out.join("drag_polars.png"),
-        &format!("{}: trimmed drag polars", def.name),
-        "CD",
-        "CL",
-        &polar_series,
-        false,
-    )
-    .map_err(|e| crate::Error::Figure(e.to_string()))?;
-    line_plot(
-        &out.join("power.png"),
-        &format!("{}: power required", def.name),
-        "V (m/s)",
-        "power (W)",
-        &power_series,
-        false,
-    )
-    .map_err(|e| crate::Error::Figure(e.to_string()))?;
+    plot(&out.join("drag_polars.png"), &format!("{}: trimmed drag polars", def.name), "CD", "CL", &polar_series)?;
+    plot(&out.join("power.png"), &format!("{}: power required", def.name), "V (m/s)", "power (W)", &power_series)?;
     let schedule_series: Vec<Series> = def
         .parameters
         .iter()
@@ -553,15 +523,13 @@ pub fn run(args: &PayoffArgs) -> Result<()> {
             dashed: false,
         })
         .collect();
-    line_plot(
+    plot(
         &out.join("optimal_schedule.png"),
         &format!("{}: the best shape at each speed", def.name),
         "V (m/s)",
         "parameter, fraction of its range",
         &schedule_series,
-        false,
-    )
-    .map_err(|e| crate::Error::Figure(e.to_string()))?;
+    )?;
     println!(
         "{}: mission {:.0} s, {:.0} m; morphing uses {total_morphing:.4e} {unit}, the best fixed shape {total_fixed:.4e} {unit} ({:+.2} %)",
         def.name,

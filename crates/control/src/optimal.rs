@@ -12,8 +12,8 @@
 
 use crate::error::{ControlError, Result};
 use crate::level::modes_about;
-use crate::performance::{point, PerformancePoint};
-use crate::trim::{trim, TrimBounds, TrimTarget};
+use crate::performance::{trimmed_point, PerformancePoint};
+use crate::trim::{Trim, TrimBounds};
 use argmin::core::{CostFunction, Executor, State};
 use argmin::solver::neldermead::NelderMead;
 use morph_dynamics_core::aero::TableAero;
@@ -168,7 +168,7 @@ impl<'a> ShapeProblem<'a> {
     pub fn evaluate(&self, values: &[f64], airspeed: f64) -> Evaluation {
         let none = Evaluation { values: values.to_vec(), point: None, violations: Vec::new() };
         let Ok(aircraft) = self.aircraft(values) else { return none };
-        let Ok(p) = point(&aircraft, airspeed, self.altitude, &self.trim_bounds()) else { return none };
+        let Ok((p, trim)) = trimmed_point(&aircraft, airspeed, self.altitude, &self.trim_bounds()) else { return none };
         let c = &self.constraints;
         let mut violations = vec![
             ("throttle", (p.throttle - 1.0) / 1e-3),
@@ -181,7 +181,7 @@ impl<'a> ShapeProblem<'a> {
             violations.push(("stall", (r - limit) / STALL_TOLERANCE));
         }
         if c.stability != Stability::Ignored {
-            match self.growth(&aircraft, airspeed) {
+            match self.growth(&aircraft, &trim) {
                 Some(g) => violations.push(("stability", g / GROWTH_TOLERANCE)),
                 None => return none,
             }
@@ -192,9 +192,7 @@ impl<'a> ShapeProblem<'a> {
     /// The largest real part among the modes the stability rule weighs (every mode for
     /// [`Stability::Stable`], the uncontrollable ones for [`Stability::Stabilisable`], −1 where
     /// there are none), s⁻¹: positive is a violation. `None` where it cannot be computed.
-    fn growth(&self, aircraft: &Aircraft<&TableAero>, airspeed: f64) -> Option<f64> {
-        let target = TrimTarget { airspeed, altitude: self.altitude, flight_path_angle: 0.0, time: 0.0 };
-        let t = trim(aircraft, &target, &self.trim_bounds()).ok()?;
+    fn growth(&self, aircraft: &Aircraft<&TableAero>, t: &Trim) -> Option<f64> {
         let (ss, modes) = modes_about(aircraft, &t.state, &t.controls, 0.0, None).ok()?;
         // Stable: every mode counts; stabilisable: the uncontrollable ones (none: slack by 1 /s).
         let worst = modes

@@ -18,7 +18,7 @@
 //!   fuel consumption (kg/(N·s)).
 
 use crate::error::{ControlError, Result};
-use crate::trim::{trim, TrimBounds, TrimTarget};
+use crate::trim::{trim, Trim, TrimBounds, TrimTarget};
 use morph_dynamics_core::aero::{AeroInput, TableAero};
 use morph_dynamics_core::aircraft::Aircraft;
 use morph_dynamics_core::atmosphere::isa;
@@ -89,6 +89,16 @@ pub fn point(
     altitude: f64,
     bounds: &TrimBounds,
 ) -> Result<PerformancePoint> {
+    Ok(trimmed_point(aircraft, airspeed, altitude, bounds)?.0)
+}
+
+/// [`point`] and the trim it is made of.
+pub fn trimmed_point(
+    aircraft: &Aircraft<&TableAero>,
+    airspeed: f64,
+    altitude: f64,
+    bounds: &TrimBounds,
+) -> Result<(PerformancePoint, Trim)> {
     let tables = drag_tables(aircraft)?;
     let target = TrimTarget { airspeed, altitude, flight_path_angle: 0.0, time: 0.0 };
     let t = trim(aircraft, &target, bounds)?;
@@ -101,7 +111,7 @@ pub fn point(
     let drag = tables.drag(&morph, t.alpha, t.controls.elevator, &air)?;
     let thrust = aircraft.propulsion.thrust(t.controls.throttle, airspeed);
     let full = aircraft.propulsion.thrust(1.0, airspeed);
-    Ok(PerformancePoint {
+    let point = PerformancePoint {
         airspeed,
         altitude,
         cl,
@@ -116,7 +126,8 @@ pub fn point(
         stall_ratio: tables.stall_ratio(&morph, t.alpha, t.controls.elevator, &air)?,
         climb_rate: (full - thrust) * airspeed / weight(aircraft),
         static_margin: static_margin(aircraft)?,
-    })
+    };
+    Ok((point, t))
 }
 
 /// The minimum of `f` over `[a, b]` by golden-section search to a relative width of 1e-4: its

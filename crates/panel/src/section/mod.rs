@@ -154,11 +154,23 @@ pub struct Polar {
 impl Polar {
     /// `alpha_deg,cl,cd,cm,x_tr_upper,x_tr_lower,valid` with a header line.
     pub fn to_csv(&self) -> String {
-        let mut s = String::from("alpha_deg,cl,cd,cm,x_tr_upper,x_tr_lower,valid\n");
+        self.csv(false)
+    }
+
+    /// The same with the Reynolds number in a column after the angle:
+    /// `alpha_deg,Re,cl,cd,cm,x_tr_upper,x_tr_lower,valid`.
+    pub fn to_csv_with_reynolds(&self) -> String {
+        self.csv(true)
+    }
+
+    fn csv(&self, reynolds: bool) -> String {
+        let re = if reynolds { "Re," } else { "" };
+        let mut s = format!("alpha_deg,{re}cl,cd,cm,x_tr_upper,x_tr_lower,valid\n");
         for p in &self.points {
+            let re = if reynolds { format!("{:.6e},", self.reynolds) } else { String::new() };
             let _ = writeln!(
                 s,
-                "{:.4},{:.6},{:.6},{:.6},{:.4},{:.4},{}",
+                "{:.4},{re}{:.6},{:.6},{:.6},{:.4},{:.4},{}",
                 p.alpha.to_degrees(),
                 p.cl,
                 p.cd,
