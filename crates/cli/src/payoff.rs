@@ -14,6 +14,10 @@
 //!   shape at every speed it trims at with every section below its maximum lift (power required:
 //!   the engine's limit is not applied); the shapes are `default`, `best_fixed` and each
 //!   parameter at its `<name>_min` and `<name>_max` (the others at their defaults);
+//! * `speeds.csv`: `shape,stall_speed,min_speed,min_drag_speed,min_drag_N,min_power_speed,min_power_W,max_climb_rate,max_climb_speed`,
+//!   each of those shapes' stall speed (its first section at its attached maximum lift), minimum
+//!   flying speed (1.2 times it), speeds of least drag and of least power above the stall, and best
+//!   climb rate at full throttle over the schedule's speeds;
 //! * `optimal_schedule.csv`: `V,<parameters>,CD,L_over_D,power_W,saving_percent,binding_constraint`,
 //!   the best shape at each speed, its saving in power against the best fixed shape there, and the
 //!   constraints and bounds it sits on (`;`-separated, `none`); `NaN` where no shape is feasible;
@@ -185,6 +189,29 @@ pub fn interpolate_shape(schedule: &[(f64, Vec<f64>)], speed: f64) -> Vec<f64> {
     a.iter().zip(b).map(|(x, y)| x + (y - x) * f).collect()
 }
 
+/// A fixed shape's characteristic speeds as `speeds.csv`'s cells after its name: the stall speed
+/// (searched from 0.3 times cruise up to cruise), the minimum flying speed (1.2 times it), the
+/// speeds of least drag and least power between the stall speed and `range.1` with their drag and
+/// power (either may lie below the minimum flying speed: the sections' margin is the pilot's), and
+/// the best climb rate on the schedule's speeds (`climb`: rate and speed); `NaN` for what it does
+/// not reach.
+fn speeds_of(
+    aircraft: &morph_dynamics::dynamics::aircraft::Aircraft<&TableAero>,
+    cruise: morph_dynamics::geometry::definition::CruiseDefinition,
+    range: (f64, f64),
+    climb: (f64, f64),
+) -> String {
+    use morph_dynamics::control::performance::{best_speeds, stall_speed};
+    let bounds = morph_dynamics::control::trim::TrimBounds::default();
+    let stall = stall_speed(aircraft, cruise.altitude, (0.3 * cruise.speed, cruise.speed), &bounds).unwrap_or(f64::NAN);
+    let low = if stall.is_finite() { stall.max(range.0) } else { range.0 };
+    let [(vd, d), (vp, p)] = match best_speeds(aircraft, cruise.altitude, (low, range.1), &bounds) {
+        Ok((a, b)) => [(a.airspeed, a.thrust), (b.airspeed, b.power)],
+        Err(_) => [(f64::NAN, f64::NAN); 2],
+    };
+    format!("{stall:.4},{:.4},{vd:.4},{d:.5},{vp:.4},{p:.4},{:.4},{:.4}", 1.2 * stall, climb.0, climb.1)
+}
+
 /// A line plot of `series` written to `path`.
 fn plot(path: &Path, title: &str, x: &str, y: &str, series: &[Series]) -> Result<()> {
     line_plot(path, title, x, y, series, false).map_err(|e| crate::Error::Figure(e.to_string()))
@@ -313,14 +340,21 @@ pub fn run(args: &PayoffArgs) -> Result<()> {
     let mut polar_series = Vec::new();
     let optimum_points: Vec<(f64, f64)> = schedule.iter().flatten().map(|o| (o.airspeed, o.point().power)).collect();
     let mut power_series = vec![Series { label: "morphing (optimal)".into(), points: optimum_points, dashed: false }];
+    let mut summary = String::from(
+        "shape,stall_speed,min_speed,min_drag_speed,min_drag_N,min_power_speed,min_power_W,max_climb_rate,max_climb_speed\n",
+    );
     for (label, values) in &shapes {
         let mut csv = String::from("V,CL,CD,L_over_D,power_W,elevator_deg\n");
         let mut polar_points = Vec::new();
         let mut power_points = Vec::new();
+        let mut climb = (f64::NAN, f64::NAN);
         for &s in &speeds {
             let e = problem.evaluate(values, s);
             // Trimmed with every section attached (the engine's limit aside: power required).
             let Some(p) = e.point.filter(|p| p.stall_ratio.is_none_or(|r| r <= 1.0)) else { continue };
+            if !(p.climb_rate <= climb.0) {
+                climb = (p.climb_rate, s);
+            }
             let _ = writeln!(
                 csv,
                 "{s:.4},{:.6},{:.6},{:.4},{:.4},{:.4}",
@@ -334,9 +368,12 @@ pub fn run(args: &PayoffArgs) -> Result<()> {
             power_points.push((s, p.power));
         }
         write(&out.join(format!("performance_{}.csv", file_name(label))), &csv)?;
+        let _ = writeln!(summary, "{label},{}", speeds_of(&problem.aircraft(values)?, def.cruise, (low, high), climb));
         polar_series.push(Series { label: label.clone(), points: polar_points, dashed: false });
         power_series.push(Series { label: label.clone(), points: power_points, dashed: false });
     }
+
+    write(&out.join("speeds.csv"), &summary)?;
 
     // 5. The mission.
     let energy = def.energy.unwrap_or(EnergyDefinition::Battery { energy: 1.0, efficiency: 1.0 });
@@ -445,9 +482,16 @@ pub fn run(args: &PayoffArgs) -> Result<()> {
     let slowest = legs.iter().map(|l| l.speed).fold(f64::INFINITY, f64::min);
     let fastest = legs.iter().map(|l| l.speed).fold(0.0, f64::max);
     let by_name = |name: &str| legs.iter().find(|l| l.name == name).map(|l| l.speed);
-    let (low, high) = (by_name("loiter").unwrap_or(slowest), by_name("dash").unwrap_or(fastest));
-    let profile =
-        SpeedProfile { low, high, start: 10.0, ramp: 60.0, hold: 60.0, duration: 240.0, altitude: def.cruise.altitude };
+    let (loiter, dash) = (by_name("loiter").unwrap_or(slowest), by_name("dash").unwrap_or(fastest));
+    let profile = SpeedProfile {
+        low: loiter,
+        high: dash,
+        start: 10.0,
+        ramp: 60.0,
+        hold: 60.0,
+        duration: 240.0,
+        altitude: def.cruise.altitude,
+    };
     let scheduled: Vec<(f64, Vec<f64>)> =
         schedule.iter().flatten().map(|o| (o.airspeed, o.evaluation.values.clone())).collect();
     // The schedule's shape at a speed (the optimum solved there if no speed of the schedule flies).
@@ -458,14 +502,14 @@ pub fn run(args: &PayoffArgs) -> Result<()> {
         }
     };
     let mut flights = Vec::new();
-    if high > low {
+    if dash > loiter {
         let started = Instant::now();
         let morphing = fly_speed_change(&def, &&aero, &optimal_shape, &profile)?;
         let fixed_flight = fly_speed_change(&def, &&aero, &|_| Ok(fixed.clone()), &profile)?;
         let flown = profile.duration * (morphing.iterations + fixed_flight.iterations) as f64;
         let wall = started.elapsed().as_secs_f64();
         eprintln!(
-            "speed change {low:.1} to {high:.1} m/s and back: {} and {} flights of {:.0} s in {wall:.2} s ({:.0} times real time)",
+            "speed change {loiter:.1} to {dash:.1} m/s and back: {} and {} flights of {:.0} s in {wall:.2} s ({:.0} times real time)",
             morphing.iterations,
             fixed_flight.iterations,
             profile.duration,
@@ -495,7 +539,7 @@ pub fn run(args: &PayoffArgs) -> Result<()> {
         write(&out.join("flight_energy.csv"), &csv)?;
         let _ = write!(
             claims,
-            "\n| aircraft | speed change (m/s) | morphing (J) | best fixed (J) | saving (%) |\n|---|---|---|---|---|\n| {} | {low:.2} to {high:.2} | {:.1} | {:.1} | {:.2} |\n",
+            "\n| aircraft | speed change (m/s) | morphing (J) | best fixed (J) | saving (%) |\n|---|---|---|---|---|\n| {} | {loiter:.2} to {dash:.2} | {:.1} | {:.1} | {:.2} |\n",
             def.name,
             morphing.thrust_work,
             fixed_flight.thrust_work,

@@ -4,11 +4,13 @@
 //! single fixed shape over a set of speeds; and a brute-force grid to check them by.
 //!
 //! Each shape is evaluated on the aircraft definition's table model with drag tables
-//! ([`morph_dynamics_core::aero::TableAero::with_drag`]) by a level trim
-//! ([`crate::performance::point`]). The search is argmin's Nelder–Mead simplex on the parameters
-//! scaled to [0, 1] over their bounds, with an exterior quadratic penalty on each violated
-//! constraint (scaled by its own tolerance) and on leaving the bounds, from the best node of a
-//! coarse grid. A shape that does not trim within the bounds counts as infeasible.
+//! ([`morph_dynamics_core::aero::TableAero::with_drag`]), interpolated smoothly between nodes
+//! ([`morph_dynamics_core::aero::TableAero::smooth`]: with multilinear interpolation the optimum
+//! is drawn onto the nodes), by a level trim ([`crate::performance::point`]). The search is
+//! argmin's Nelder–Mead simplex on the parameters scaled to [0, 1] over their bounds, with an
+//! exterior quadratic penalty on each violated constraint (scaled by its own tolerance) and on
+//! leaving the bounds, from the best point of a coarse grid and restarted twice from its result
+//! with smaller simplices. A shape that does not trim within the bounds counts as infeasible.
 
 use crate::error::{ControlError, Result};
 use crate::level::modes_about;
