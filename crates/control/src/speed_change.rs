@@ -85,25 +85,21 @@ pub struct SpeedChangeFlight {
     pub iterations: usize,
 }
 
-/// One design point of the hold: its speed, trim state and controls, and gain.
+/// One design point of the hold: its speed, trim state and controls, the elevator's gain on the
+/// longitudinal errors and the throttle's on the speed error.
 struct Design {
     speed: f64,
     state: State,
     controls: Controls,
-    gain: DMatrix<f64>,
+    elevator_gain: [f64; 5],
+    speed_gain: f64,
     /// The closed loop's fastest root, 1/s.
     fastest: f64,
 }
 
 /// The longitudinal errors the hold feeds back.
-fn errors(x: &State, reference: &State) -> DVector<f64> {
-    DVector::from_vec(vec![
-        x[0] - reference[0],
-        x[2] - reference[2],
-        x[4] - reference[4],
-        x[7] - reference[7],
-        -(x[11] - reference[11]),
-    ])
+fn errors(x: &State, reference: &State) -> [f64; 5] {
+    [x[0] - reference[0], x[2] - reference[2], x[4] - reference[4], x[7] - reference[7], -(x[11] - reference[11])]
 }
 
 /// Flies `profile` on `definition` with `aero`, the shape at each airspeed `shape(V)` (every
@@ -140,10 +136,9 @@ pub fn fly_speed_change<A: AeroModel + Clone>(
             let (elevator, fastest) = (design.gain, design.closed_loop.iter().map(|l| l.norm()).fold(0.0, f64::max));
             let mass = aircraft.body.mass_state(0.0).mass;
             let full = aircraft.propulsion.thrust(1.0, speed).max(1e-9);
-            let mut gain = DMatrix::zeros(2, 5);
-            gain.row_mut(0).copy_from(&elevator.row(0));
-            gain[(1, 0)] = mass / (SPEED_TIME_CONSTANT * full);
-            Ok(Design { speed, state: t.state, controls: t.controls, gain, fastest })
+            let elevator_gain = std::array::from_fn(|j| elevator[(0, j)]);
+            let speed_gain = mass / (SPEED_TIME_CONSTANT * full);
+            Ok(Design { speed, state: t.state, controls: t.controls, elevator_gain, speed_gain, fastest })
         })
         .collect::<Result<Vec<_>>>()?;
     let law = |t: f64, x: &State| -> morph_dynamics_core::Result<Controls> {
@@ -158,11 +153,12 @@ pub fn fly_speed_change<A: AeroModel + Clone>(
         let scale = v / (reference[0].hypot(reference[2])).max(1e-9);
         reference[0] *= scale;
         reference[2] *= scale;
-        let gain = &a.gain * (1.0 - f) + &b.gain * f;
-        let u = -(gain.row(0) * errors(x, &reference))[0];
+        let blend = |x: f64, y: f64| x * (1.0 - f) + y * f;
+        let error = errors(x, &reference);
+        let u: f64 = (0..5).map(|j| -blend(a.elevator_gain[j], b.elevator_gain[j]) * error[j]).sum();
         let (elevator, throttle) = (
-            a.controls.elevator * (1.0 - f) + b.controls.elevator * f + u,
-            a.controls.throttle * (1.0 - f) + b.controls.throttle * f + gain[(1, 0)] * (profile.at(t) - v),
+            blend(a.controls.elevator, b.controls.elevator) + u,
+            blend(a.controls.throttle, b.controls.throttle) + blend(a.speed_gain, b.speed_gain) * (profile.at(t) - v),
         );
         Ok(Controls {
             elevator: elevator.clamp(bounds.elevator.0, bounds.elevator.1),

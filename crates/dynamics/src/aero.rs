@@ -489,8 +489,13 @@ impl TableAero {
         self.add_others(&mut c, &i.controls, &place);
         if let Some(drag) = &self.drag {
             let air = DragAir { airspeed: i.airspeed, density: i.density, viscosity: drag.viscosity() };
-            c[Load::Drag.index()] =
-                drag.drag_within(self.bounds, &i.morph, i.alpha, i.controls.surface(0), &air)?.total();
+            let (alpha, delta) = (i.alpha, i.controls.surface(0));
+            c[Load::Drag.index()] = match &place {
+                // The same grid's smooth weights serve the drag too.
+                Place::Smooth(w) if drag.grid() == self.tables.grid() => drag.drag_weighted(w, alpha, delta, &air),
+                _ => drag.drag_within(self.bounds, &i.morph, alpha, delta, &air)?,
+            }
+            .total();
         }
         Ok(([d[0], d[1], d[2]], c))
     }

@@ -170,19 +170,24 @@ impl DragTables {
         delta: f64,
         air: &Air,
     ) -> Result<DragBreakdown> {
-        let weights = self.grid.smooth_weights(morph, bounds)?;
+        Ok(self.drag_weighted(&self.grid.smooth_weights(morph, bounds)?, alpha, delta, air))
+    }
+
+    /// The drag's parts with the grid's smooth weights of the morph state already found (a table
+    /// model on the same grid finds them once for both).
+    pub(crate) fn drag_weighted(&self, weights: &[(usize, f64)], alpha: f64, delta: f64, air: &Air) -> DragBreakdown {
         let mut induced = 0.0;
-        for &(n, w) in &weights {
+        for &(n, w) in weights {
             let [c0, ca, cd, caa, cad, cdd] = self.nodes[n].induced;
             induced +=
                 w * (c0 + ca * alpha + cd * delta + caa * alpha * alpha + cad * alpha * delta + cdd * delta * delta);
         }
         let mut profile = 0.0;
-        self.for_each_strip(&weights, alpha, delta, air, |strip| {
+        self.for_each_strip(weights, alpha, delta, air, |strip| {
             profile +=
                 strip.area * strip.polars.iter().map(|(p, w)| w * p.drag(strip.cl, strip.reynolds).0).sum::<f64>();
         });
-        Ok(DragBreakdown { induced, profile, constant: self.constant })
+        DragBreakdown { induced, profile, constant: self.constant }
     }
 
     /// The largest ratio of a strip's lift coefficient to the most its section's polar holds
@@ -195,7 +200,7 @@ impl DragTables {
         self.for_each_strip(&weights, alpha, delta, air, |strip| {
             let (mut top, mut weight) = (0.0, 0.0);
             for (p, w) in strip.polars {
-                if let Some(c) = cl_max(p, strip.reynolds) {
+                if let Some(c) = p.lift_max(strip.reynolds) {
                     top += w * c;
                     weight += w;
                 }
@@ -266,17 +271,6 @@ fn same(a: &StripPolar, b: &StripPolar) -> bool {
             StripPolar::Table { inner: i2, outer: o2, fraction: f2 },
         ) => one(i1, i2) && one(o1, o2) && f1.to_bits() == f2.to_bits(),
         _ => false,
-    }
-}
-
-/// A tabulated strip polar's upper attached lift coefficient at `reynolds` (`None` for a typed one).
-fn cl_max(p: &StripPolar, reynolds: f64) -> Option<f64> {
-    let StripPolar::Table { inner, outer, fraction } = p else { return None };
-    let top = |t: &Option<Arc<PolarTable>>| t.as_ref().map(|t| t.lift_range(reynolds)[1]);
-    match (top(inner), top(outer)) {
-        (Some(a), Some(b)) => Some((1.0 - fraction) * a + fraction * b),
-        (Some(a), None) | (None, Some(a)) => Some(a),
-        (None, None) => None,
     }
 }
 

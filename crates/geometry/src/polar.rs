@@ -254,10 +254,17 @@ impl StripPolar {
         }
     }
 
-    /// Whether the drag depends on the Reynolds number (a table), so that the solver needs the
-    /// flight's speed and viscosity.
-    pub fn needs_reynolds(&self) -> bool {
-        matches!(self, StripPolar::Table { .. })
+    /// The upper end of the attached lift range at `reynolds` ([`PolarTable::lift_range`]): the
+    /// tables' blended, or the one table's where only one section has a table; `None` for a typed
+    /// polar, whose stall points are not a maximum lift.
+    pub fn lift_max(&self, reynolds: f64) -> Option<f64> {
+        let StripPolar::Table { inner, outer, fraction } = self else { return None };
+        let top = |t: &Option<Arc<PolarTable>>| t.as_ref().map(|t| t.lift_range(reynolds)[1]);
+        match (top(inner), top(outer)) {
+            (Some(a), Some(b)) => Some((1.0 - fraction) * a + fraction * b),
+            (Some(a), None) | (None, Some(a)) => Some(a),
+            (None, None) => None,
+        }
     }
 }
 
@@ -328,13 +335,13 @@ mod tests {
     fn strips_blend_their_sections() {
         let t = SectionPolar::Table(Arc::new(table()));
         let s = StripPolar::between(Some(&t), None, 0.25).unwrap();
-        assert!(s.needs_reynolds());
+        assert_relative_eq!(s.lift_max(1e6).unwrap(), 1.0);
         assert_relative_eq!(s.drag(0.2, 1e6).0, 0.0075, epsilon = 1e-15);
         assert!(StripPolar::between(None, Some(&t), 0.0).is_none());
         let c = Cdcl::from_points([-0.5, 0.02, 0.2, 0.01, 1.0, 0.03]).unwrap();
         let typed = StripPolar::between(Some(&SectionPolar::Typed(c)), None, 0.5).unwrap();
         assert_eq!(typed, StripPolar::Typed(Cdcl::between(Some(&c), None, 0.5).unwrap()));
-        assert!(!typed.needs_reynolds());
+        assert!(typed.lift_max(1e6).is_none());
     }
 
     #[test]
