@@ -2,7 +2,8 @@
 //! cosine spacing): influence assembly, assembly with factorisation, the whole derivative set
 //! (assembly, factorisation, the 5 + controls right-hand sides and the near-field loads), and, as
 //! the yardstick, a dense LU of an n × n matrix alone; the derivative set without the trailing-leg
-//! forces gives their cost. The unsteady lattice's runs sit in their own group beside the steady solve.
+//! forces gives their cost, and the single-precision LU and the double-precision derivative set
+//! the mixed-precision factorisation's gain. The unsteady lattice's runs sit in their own group beside the steady solve.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use morph_geometry::{Lattice, LiftingSurface, MorphParameters, Reference, Spacing};
@@ -30,6 +31,10 @@ fn bench(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::new("lu_alone", n), &matrix, |b, m| {
             b.iter(|| black_box(m.partial_piv_lu()))
         });
+        let single = faer::Mat::<f32>::from_fn(n, n, |i, j| matrix[(i, j)] as f32);
+        group.bench_with_input(BenchmarkId::new("lu_alone_single", n), &single, |b, m| {
+            b.iter(|| black_box(m.partial_piv_lu()))
+        });
         group.bench_with_input(BenchmarkId::new("assembly", n), &model, |b, m| {
             b.iter(|| black_box(m.influence_matrix().unwrap()))
         });
@@ -48,6 +53,10 @@ fn bench(c: &mut Criterion) {
                         .unwrap(),
                 )
             })
+        });
+        let double = VlmOptions::default().with_mixed_precision(false);
+        group.bench_with_input(BenchmarkId::new("derivative_set_symmetric_double", n), &lattice, |b, l| {
+            b.iter(|| black_box(VortexLattice::new(l.clone(), reference, double).unwrap().derivatives(&flow).unwrap()))
         });
         let no_legs = VlmOptions::default().with_leg_forces(false);
         group.bench_with_input(BenchmarkId::new("derivative_set_symmetric_no_leg_forces", n), &lattice, |b, l| {

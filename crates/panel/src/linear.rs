@@ -1,12 +1,33 @@
 //! Dense LU factorisation (faer) reused for many right-hand sides.
+//!
+//! A large system is factorised in single precision and each solve refined in double precision
+//! (mixed-precision iterative refinement: Wilkinson's scheme, as in LAPACK's `dsgesv`): the f32 LU
+//! costs about half the f64 one, and each refinement step, a residual in f64 and a correction
+//! through the f32 factors, divides the error by about κ(A)·2⁻²⁴, so two or three steps reach the
+//! f64 LU's own answer. Where the f32 factors are too poor for that (a nearly singular system,
+//! refinement that stalls) the f64 LU is made and used instead.
 
 use crate::error::{PanelError, Result};
 use faer::linalg::solvers::{PartialPivLu, SolveCore};
 use faer::{Conj, Mat};
+use std::sync::OnceLock;
 
 /// The default limit on the memory of a solver's dense matrices: 4 GiB (raise it in the solver's
 /// options); the machine's own memory caps it.
 pub const DEFAULT_MEMORY_LIMIT: u64 = 4 << 30;
+
+/// Systems of at least this many unknowns are factorised in single precision and refined in
+/// double; smaller ones in double (below it the f32 LU saves little and refinement costs more).
+pub const MIXED_PRECISION_FROM: usize = 400;
+
+/// Refinement stops when every column's correction is below this fraction of the column.
+const REFINED: f64 = 1e-15;
+
+/// At most this many refinement steps before falling back to the f64 LU.
+const MAX_REFINEMENTS: usize = 10;
+
+/// The f32 factors' smallest pivot against their largest below which the f64 LU is used at once.
+const F32_PIVOT_RATIO: f64 = 1e-5;
 
 /// Refuses a dense system of `unknowns` whose `matrices` n × n matrices of f64 would need more
 /// memory than `limit` or than the machine has, before anything is allocated.
@@ -27,31 +48,196 @@ fn machine_memory() -> Option<u64> {
     Some(kib * 1024)
 }
 
-/// An LU factorisation with partial pivoting of a square influence matrix.
+/// The precision a system is factorised in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Precision {
+    /// f64 factors.
+    Double,
+    /// f32 factors, each solve refined to the f64 answer.
+    Mixed,
+}
+
+/// An LU factorisation with partial pivoting of a square influence matrix (see the [module](self)).
 #[derive(Debug)]
 pub struct DenseLu {
-    lu: PartialPivLu<f64>,
+    factors: Factors,
+}
+
+#[derive(Debug)]
+enum Factors {
+    Double(PartialPivLu<f64>),
+    Mixed {
+        matrix: Mat<f64>,
+        single: PartialPivLu<f32>,
+        /// Made the first time refinement stalls.
+        double: OnceLock<PartialPivLu<f64>>,
+    },
 }
 
 impl DenseLu {
-    /// Factorises `matrix`; a relative pivot below 1e-13 means a singular system.
-    pub fn new(matrix: &Mat<f64>) -> Result<Self> {
-        let lu = matrix.partial_piv_lu();
-        let diagonal = lu.U().diagonal();
-        let (mut smallest, mut largest) = (f64::INFINITY, 0.0f64);
-        for i in 0..matrix.nrows() {
-            let d = diagonal[i].abs();
-            smallest = smallest.min(d);
-            largest = largest.max(d);
+    /// Factorises `matrix`, in mixed precision from [`MIXED_PRECISION_FROM`] unknowns; a relative
+    /// pivot below 1e-13 means a singular system.
+    pub fn new(matrix: Mat<f64>) -> Result<Self> {
+        let precision = if matrix.nrows() >= MIXED_PRECISION_FROM { Precision::Mixed } else { Precision::Double };
+        Self::with_precision(matrix, precision)
+    }
+
+    /// Factorises `matrix` in the given precision (mixed falls back to double where the f32 factors'
+    /// pivots are too small to refine from).
+    pub fn with_precision(matrix: Mat<f64>, precision: Precision) -> Result<Self> {
+        if precision == Precision::Mixed {
+            let single =
+                Mat::<f32>::from_fn(matrix.nrows(), matrix.ncols(), |i, j| matrix[(i, j)] as f32).partial_piv_lu();
+            let (smallest, largest) = pivot_range(single.U().diagonal().column_vector().iter().map(|d| d.abs()));
+            if smallest.is_finite() && smallest > F32_PIVOT_RATIO * largest {
+                return Ok(Self { factors: Factors::Mixed { matrix, single, double: OnceLock::new() } });
+            }
         }
-        if matrix.nrows() > 0 && (smallest.is_nan() || smallest <= 1e-13 * largest) {
-            return Err(PanelError::Singular { pivot: if largest > 0.0 { smallest / largest } else { 0.0 } });
+        let lu = double(&matrix)?;
+        Ok(Self { factors: Factors::Double(lu) })
+    }
+
+    /// The precision of the factors.
+    pub fn precision(&self) -> Precision {
+        match self.factors {
+            Factors::Double(_) => Precision::Double,
+            Factors::Mixed { .. } => Precision::Mixed,
         }
-        Ok(Self { lu })
     }
 
     /// Solves in place for every column of `rhs`.
     pub fn solve_in_place(&self, rhs: &mut Mat<f64>) {
-        self.lu.solve_in_place_with_conj(Conj::No, rhs.as_mut());
+        match &self.factors {
+            Factors::Double(lu) => lu.solve_in_place_with_conj(Conj::No, rhs.as_mut()),
+            Factors::Mixed { matrix, single, double: fallback } => {
+                if !refine(matrix, single, rhs) {
+                    // The matrix passed the f64 check's pivot test in f32 with margin: its f64
+                    // factors exist.
+                    let lu = fallback.get_or_init(|| matrix.partial_piv_lu());
+                    lu.solve_in_place_with_conj(Conj::No, rhs.as_mut());
+                }
+            }
+        }
+    }
+}
+
+/// The f64 LU of `matrix`, refused where it is singular.
+fn double(matrix: &Mat<f64>) -> Result<PartialPivLu<f64>> {
+    let lu = matrix.partial_piv_lu();
+    let (smallest, largest) = pivot_range(lu.U().diagonal().column_vector().iter().map(|d| d.abs()));
+    if matrix.nrows() > 0 && (smallest.is_nan() || smallest <= 1e-13 * largest) {
+        return Err(PanelError::Singular { pivot: if largest > 0.0 { smallest / largest } else { 0.0 } });
+    }
+    Ok(lu)
+}
+
+/// The smallest and largest of the pivots' magnitudes (NaN where one is).
+fn pivot_range<T: Into<f64> + Copy>(pivots: impl Iterator<Item = T>) -> (f64, f64) {
+    let (mut smallest, mut largest) = (f64::INFINITY, 0.0f64);
+    for d in pivots {
+        let d: f64 = d.into();
+        smallest = if d.is_nan() { f64::NAN } else { smallest.min(d) };
+        largest = largest.max(d);
+    }
+    (smallest, largest)
+}
+
+/// Solves `matrix · x = rhs` in place by the f32 factors and f64 refinement; false (`rhs`
+/// untouched) where refinement stalls.
+fn refine(matrix: &Mat<f64>, single: &PartialPivLu<f32>, rhs: &mut Mat<f64>) -> bool {
+    let (n, k) = (rhs.nrows(), rhs.ncols());
+    let through_single = |r: &Mat<f64>| -> Mat<f64> {
+        let mut r32 = Mat::<f32>::from_fn(n, k, |i, j| r[(i, j)] as f32);
+        single.solve_in_place_with_conj(Conj::No, r32.as_mut());
+        Mat::from_fn(n, k, |i, j| r32[(i, j)] as f64)
+    };
+    let largest = |m: &Mat<f64>, j: usize| (0..n).fold(0.0f64, |a, i| a.max(m[(i, j)].abs()));
+    let mut x = through_single(rhs);
+    let mut last = f64::INFINITY;
+    for _ in 0..MAX_REFINEMENTS {
+        let residual = &*rhs - matrix * &x;
+        let correction = through_single(&residual);
+        x += &correction;
+        // The worst column's correction relative to that column.
+        let worst = (0..k).fold(0.0f64, |w, j| {
+            let size = largest(&x, j);
+            w.max(if size > 0.0 { largest(&correction, j) / size } else { 0.0 })
+        });
+        if !worst.is_finite() || worst > 0.5 * last {
+            return false;
+        }
+        if worst <= REFINED {
+            rhs.copy_from(&x);
+            return true;
+        }
+        last = worst;
+    }
+    false
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    /// A nonsymmetric, diagonally heavy matrix like an influence matrix's.
+    fn influence_like(n: usize) -> Mat<f64> {
+        Mat::from_fn(n, n, |i, j| {
+            let d = i as f64 - j as f64;
+            if i == j {
+                -3.0 - (i as f64).sin()
+            } else {
+                1.0 / (1.0 + d.abs()) + 0.3 * (0.7 * d).sin() / (1.0 + d * d)
+            }
+        })
+    }
+
+    #[test]
+    fn mixed_precision_gives_the_double_precision_answer() {
+        let n = MIXED_PRECISION_FROM + 37;
+        let a = influence_like(n);
+        let b = Mat::from_fn(n, 3, |i, j| ((i * (j + 1)) as f64 * 0.37).cos() + j as f64);
+        let mixed = DenseLu::new(a.clone()).unwrap();
+        assert_eq!(mixed.precision(), Precision::Mixed);
+        let exact = DenseLu::with_precision(a.clone(), Precision::Double).unwrap();
+        let (mut x, mut y) = (b.clone(), b.clone());
+        mixed.solve_in_place(&mut x);
+        exact.solve_in_place(&mut y);
+        for j in 0..3 {
+            let size = (0..n).fold(0.0f64, |m, i| m.max(y[(i, j)].abs()));
+            for i in 0..n {
+                assert_relative_eq!(x[(i, j)], y[(i, j)], epsilon = 1e-13 * size);
+            }
+        }
+        // And the residual is the f64 solve's.
+        let r = &b - &a * &x;
+        assert!((0..n).all(|i| r[(i, 0)].abs() < 1e-12));
+    }
+
+    #[test]
+    fn a_system_too_poor_for_single_precision_is_solved_in_double() {
+        // Rank one short in f32's eyes, well posed in f64's.
+        let n = MIXED_PRECISION_FROM;
+        let mut a = Mat::<f64>::from_fn(n, n, |i, j| if i == j { 1.0 } else { 0.0 });
+        for j in 0..n {
+            a[(1, j)] = a[(0, j)] + 1e-9 * (j as f64 + 1.0);
+        }
+        let lu = DenseLu::new(a.clone()).unwrap();
+        assert_eq!(lu.precision(), Precision::Double);
+        let mut x = Mat::from_fn(n, 1, |i, _| i as f64);
+        lu.solve_in_place(&mut x);
+        let r = &Mat::from_fn(n, 1, |i, _| i as f64) - &a * &x;
+        assert!((0..n).all(|i| r[(i, 0)].abs() < 1e-6));
+    }
+
+    #[test]
+    fn a_singular_system_is_refused_in_either_precision() {
+        let n = MIXED_PRECISION_FROM;
+        let mut a = influence_like(n);
+        for j in 0..n {
+            a[(5, j)] = a[(3, j)];
+        }
+        assert!(matches!(DenseLu::new(a.clone()), Err(PanelError::Singular { .. })));
+        assert!(matches!(DenseLu::with_precision(a, Precision::Double), Err(PanelError::Singular { .. })));
     }
 }

@@ -135,7 +135,7 @@ impl PanelMethod {
         let system = match mirror {
             None => {
                 let (a, sources) = Self::influences(&mesh, &frames, options, &(0..frames.len()).collect::<Vec<_>>())?;
-                System::Full { lu: DenseLu::new(&a)?, sources }
+                System::Full { lu: DenseLu::new(a)?, sources }
             }
             Some(image) => {
                 let right: Vec<usize> = (0..frames.len()).filter(|&i| frames[i].centre.y > 0.0).collect();
@@ -144,8 +144,8 @@ impl PanelMethod {
                 let symmetric = Mat::from_fn(m, m, |r, c| a[(r, right[c])] + a[(r, image[right[c]])]);
                 let antisymmetric = Mat::from_fn(m, m, |r, c| a[(r, right[c])] - a[(r, image[right[c]])]);
                 System::Mirror {
-                    symmetric: DenseLu::new(&symmetric)?,
-                    antisymmetric: DenseLu::new(&antisymmetric)?,
+                    symmetric: DenseLu::new(symmetric)?,
+                    antisymmetric: DenseLu::new(antisymmetric)?,
                     right,
                     image,
                     sources,

@@ -36,7 +36,7 @@ use crate::body::{Bodies, Influence};
 use crate::error::{PanelError, Result};
 use crate::flow::{stability_to_body, FlowCondition};
 use crate::kernel::{self, Scratch, Wide, LANES};
-use crate::linear::{check_memory, DenseLu, DEFAULT_MEMORY_LIMIT};
+use crate::linear::{check_memory, DenseLu, Precision, DEFAULT_MEMORY_LIMIT};
 use crate::loads::{trefftz_drag, trefftz_plane, Coefficients, Frame, Loads, StabilityDerivatives, TrefftzStrip};
 use crate::surface_motion::SurfaceMotion;
 use faer::Mat;
@@ -102,6 +102,10 @@ pub struct VlmOptions {
     /// $\beta = \sqrt{1-M^2}$, and its x velocity scaled by $1/\beta$; the loads are then
     /// Kutta–Joukowski's with that velocity. At most [`MAX_MACH`], where AVL stops.
     pub mach: f64,
+    /// Factorise a system of at least [`MIXED_PRECISION_FROM`](crate::linear::MIXED_PRECISION_FROM) unknowns in single precision and
+    /// refine each solve to the double-precision answer ([`crate::linear`]): the same results to
+    /// about 1e-13, the factorisation in about half the time.
+    pub mixed_precision: bool,
 }
 
 /// The highest Mach number the Prandtl–Glauert lattice takes (AVL's limit, β ≈ 0.045). The
@@ -121,6 +125,7 @@ impl Default for VlmOptions {
             memory_limit: DEFAULT_MEMORY_LIMIT,
             store_force_influence: false,
             mach: 0.0,
+            mixed_precision: true,
         }
     }
 }
@@ -156,6 +161,11 @@ impl VlmOptions {
     /// These options with another core.
     pub fn with_core(self, core: VortexCore) -> Self {
         Self { core, ..self }
+    }
+
+    /// These options with mixed-precision factorisation on or off ([`VlmOptions::mixed_precision`]).
+    pub fn with_mixed_precision(self, mixed_precision: bool) -> Self {
+        Self { mixed_precision, ..self }
     }
 
     /// These options at a Mach number ([`VlmOptions::mach`]).
@@ -308,11 +318,12 @@ impl Horseshoes {
     }
 
     /// Factorises the full system, or its symmetric and antisymmetric halves.
-    fn factorise(&self, lattice: &Lattice, tolerance: f64, use_symmetry: bool) -> Result<System> {
+    fn factorise(&self, lattice: &Lattice, tolerance: f64, use_symmetry: bool, mixed: bool) -> Result<System> {
+        let lu = |m: Mat<f64>| if mixed { DenseLu::new(m) } else { DenseLu::with_precision(m, Precision::Double) };
         let n = lattice.len();
         let panels = &lattice.panels;
         if !(use_symmetry && lattice.is_symmetric()) {
-            return Ok(System::Full(DenseLu::new(&self.matrix(lattice, tolerance)?)?));
+            return Ok(System::Full(lu(self.matrix(lattice, tolerance)?)?));
         }
         let image: Vec<usize> = panels.iter().map(|p| p.mirror.expect("symmetric lattice")).collect();
         let right: Vec<usize> = (0..n).filter(|&i| image[i] != i && panels[i].control_point.y > 0.0).collect();
@@ -339,7 +350,7 @@ impl Horseshoes {
             }
         }
         // The two halves factorise side by side: at half size one LU does not fill both cores.
-        let (a, b) = rayon::join(|| DenseLu::new(&symmetric), || DenseLu::new(&antisymmetric));
+        let (a, b) = rayon::join(|| lu(symmetric), || lu(antisymmetric));
         let (a, b) = (a?, b?);
         Ok(System::Mirror(Box::new(MirrorSystem { symmetric: a, antisymmetric: b, right, image, plane })))
     }
@@ -514,7 +525,8 @@ impl VortexLattice {
             VortexCore::Avl(_) => 0.0,
         };
         let horseshoes = Horseshoes { strips, trefftz_core, stretch };
-        let system = horseshoes.factorise(&lattice, tolerance(&reference), options.use_symmetry)?;
+        let system =
+            horseshoes.factorise(&lattice, tolerance(&reference), options.use_symmetry, options.mixed_precision)?;
         let mut model = Self {
             lattice,
             reference,

@@ -452,3 +452,40 @@ fn mach_outside_the_subsonic_range_is_refused() {
         assert!(matches!(e, Err(PanelError::Flow { name: "Mach", .. })), "{mach}");
     }
 }
+
+/// Mixed precision (f32 factors, f64 refinement) gives the double-precision factorisation's
+/// answers: every coefficient and derivative of the thesis wing's derivative set (NACA 2412,
+/// swept 0.3 rad, 10 × 40 per half: halves of 400 unknowns, the mixed path) to 1e-10 of the
+/// largest of its kind, symmetric split and full system alike.
+#[test]
+fn mixed_precision_gives_the_double_precision_derivatives() {
+    let p = MorphParameters { sweep: 0.3, ..Default::default() };
+    let wing = p.wing("wing").unwrap();
+    let reference = Reference { area: wing.area(), chord: p.root_chord, span: wing.span(), point: Default::default() };
+    let lattice = Lattice::new(&[LiftingSurface::new(wing, 10, 40, Spacing::Cosine)]).unwrap();
+    let flow = FlowCondition { beta: 0.03, ..FlowCondition::new(18.0, 0.05) };
+    for symmetry in [true, false] {
+        let options = VlmOptions::default().with_symmetry(symmetry);
+        let solve = |mixed: bool| {
+            let m = VortexLattice::new(lattice.clone(), reference, options.with_mixed_precision(mixed)).unwrap();
+            m.derivatives(&flow).unwrap()
+        };
+        let ((s, d), (s64, d64)) = (solve(true), solve(false));
+        let sets = [
+            (s.total.coefficients, s64.total.coefficients),
+            (d.alpha, d64.alpha),
+            (d.beta, d64.beta),
+            (d.roll_rate, d64.roll_rate),
+            (d.pitch_rate, d64.pitch_rate),
+            (d.yaw_rate, d64.yaw_rate),
+        ];
+        for (mixed, double) in sets {
+            let size = double.values().iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for (a, b) in mixed.values().iter().zip(double.values()) {
+                assert!((a - b).abs() <= 1e-10 * size, "{a} against {b} (symmetry {symmetry})");
+            }
+        }
+        let size = s64.gamma.iter().fold(0.0f64, |m, g| m.max(g.abs()));
+        assert!(s.gamma.iter().zip(&s64.gamma).all(|(a, b)| (a - b).abs() <= 1e-10 * size));
+    }
+}

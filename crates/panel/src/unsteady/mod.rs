@@ -424,7 +424,7 @@ impl<M: Motion> UnsteadyLattice<M> {
         let lu = match (&self.lu, &self.cache) {
             (Some(lu), Some(_)) => lu.clone(),
             _ => {
-                let lu = std::sync::Arc::new(DenseLu::new(&self.influence_matrix(&control, &normals, core2))?);
+                let lu = std::sync::Arc::new(DenseLu::new(self.influence_matrix(&control, &normals, core2))?);
                 self.lu = Some(lu.clone());
                 lu
             }
