@@ -20,8 +20,11 @@ pub const DEFAULT_MEMORY_LIMIT: u64 = 4 << 30;
 /// double; smaller ones in double (below it the f32 LU saves little and refinement costs more).
 pub const MIXED_PRECISION_FROM: usize = 400;
 
-/// Refinement stops when every column's correction is below this fraction of the column.
-const REFINED: f64 = 1e-15;
+/// Refinement stops when every column's correction is below this fraction of the column: each step
+/// divides the error by at least two (or refinement is abandoned), so what is left is below the
+/// last correction, here far below the 1e-10 the solvers promise; in practice the second
+/// correction is about 1e-12 and what follows it rounding (1e-14).
+const REFINED: f64 = 1e-12;
 
 /// At most this many refinement steps before falling back to the f64 LU.
 const MAX_REFINEMENTS: usize = 10;
@@ -66,12 +69,16 @@ pub struct DenseLu {
 #[derive(Debug)]
 enum Factors {
     Double(PartialPivLu<f64>),
-    Mixed {
-        matrix: Mat<f64>,
-        single: PartialPivLu<f32>,
-        /// Made the first time refinement stalls.
-        double: OnceLock<PartialPivLu<f64>>,
-    },
+    Mixed(Box<Mixed>),
+}
+
+/// The matrix kept for the residuals, its f32 factors, and its f64 factors once needed.
+#[derive(Debug)]
+struct Mixed {
+    matrix: Mat<f64>,
+    single: PartialPivLu<f32>,
+    /// Made the first time refinement stalls.
+    double: OnceLock<PartialPivLu<f64>>,
 }
 
 impl DenseLu {
@@ -90,7 +97,9 @@ impl DenseLu {
                 Mat::<f32>::from_fn(matrix.nrows(), matrix.ncols(), |i, j| matrix[(i, j)] as f32).partial_piv_lu();
             let (smallest, largest) = pivot_range(single.U().diagonal().column_vector().iter().map(|d| d.abs()));
             if smallest.is_finite() && smallest > F32_PIVOT_RATIO * largest {
-                return Ok(Self { factors: Factors::Mixed { matrix, single, double: OnceLock::new() } });
+                return Ok(Self {
+                    factors: Factors::Mixed(Box::new(Mixed { matrix, single, double: OnceLock::new() })),
+                });
             }
         }
         let lu = double(&matrix)?;
@@ -101,7 +110,7 @@ impl DenseLu {
     pub fn precision(&self) -> Precision {
         match self.factors {
             Factors::Double(_) => Precision::Double,
-            Factors::Mixed { .. } => Precision::Mixed,
+            Factors::Mixed(_) => Precision::Mixed,
         }
     }
 
@@ -109,7 +118,8 @@ impl DenseLu {
     pub fn solve_in_place(&self, rhs: &mut Mat<f64>) {
         match &self.factors {
             Factors::Double(lu) => lu.solve_in_place_with_conj(Conj::No, rhs.as_mut()),
-            Factors::Mixed { matrix, single, double: fallback } => {
+            Factors::Mixed(mixed) => {
+                let Mixed { matrix, single, double: fallback } = mixed.as_ref();
                 if !refine(matrix, single, rhs) {
                     // The matrix passed the f64 check's pivot test in f32 with margin: its f64
                     // factors exist.
@@ -163,12 +173,12 @@ fn refine(matrix: &Mat<f64>, single: &PartialPivLu<f32>, rhs: &mut Mat<f64>) -> 
             let size = largest(&x, j);
             w.max(if size > 0.0 { largest(&correction, j) / size } else { 0.0 })
         });
-        if !worst.is_finite() || worst > 0.5 * last {
-            return false;
-        }
         if worst <= REFINED {
             rhs.copy_from(&x);
             return true;
+        }
+        if !worst.is_finite() || worst > 0.5 * last {
+            return false;
         }
         last = worst;
     }
