@@ -68,7 +68,9 @@ fn bench(c: &mut Criterion) {
 
 /// The unsteady lattice on an 8 × 16-per-half rectangular wing (AR 8): 20 chords of travel after an
 /// impulsive start (160 steps, wake kept: the stationary wing reuses its factorisation and the
-/// wake's influences), the same run pitching (every step rebuilt, the wake evaluated directly),
+/// wake's influences), the same run pitching (the first factorisation updated for the newest wake
+/// rings each step, and, for comparison, every step assembled and factorised; the wake evaluated
+/// directly),
 /// and the steady lattice's solve of the same wing as the reference.
 fn unsteady(c: &mut Criterion) {
     use morph_panel::unsteady::{RigidMotion, SurfaceGrid, UnsteadyLattice, UvlmOptions};
@@ -81,12 +83,15 @@ fn unsteady(c: &mut Criterion) {
     group.bench_function("impulsive", |b| {
         b.iter(|| UnsteadyLattice::new(motion(), reference, UvlmOptions::new(1.0)).unwrap().run_for(20.0).unwrap())
     });
-    group.bench_function("pitching", |b| {
-        b.iter(|| {
-            let m = motion().with_pitch(0.02, 0.5).unwrap();
-            UnsteadyLattice::new(m, reference, UvlmOptions::new(1.0)).unwrap().run_for(20.0).unwrap()
-        })
-    });
+    for (name, update) in [("pitching", true), ("pitching_refactorised", false)] {
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                let m = motion().with_pitch(0.02, 0.5).unwrap();
+                let options = UvlmOptions::new(1.0).with_factorisation_update(update);
+                UnsteadyLattice::new(m, reference, options).unwrap().run_for(20.0).unwrap()
+            })
+        });
+    }
     let mut surface = LiftingSurface::new(
         MorphParameters::rectangular(8.0, 1.0, 0.12).wing("wing").unwrap(),
         8,

@@ -131,6 +131,36 @@ impl DenseLu {
     }
 }
 
+/// The smallest pivot of a column update's capacitance matrix, against its largest, below which
+/// [`DenseLu::solve_updated`] declines.
+const UPDATE_PIVOT_RATIO: f64 = 1e-8;
+
+impl DenseLu {
+    /// Solves in place $(A + \Delta C\,E^\mathsf T)\,x = b$ for the one column of `rhs`, where
+    /// $A$ is the factorised matrix and $\Delta C$ (`change`, n × m) the change of its columns
+    /// `columns` (the Woodbury identity): $x = y - Z\,(I + E^\mathsf T Z)^{-1} E^\mathsf T y$ with
+    /// $y = A^{-1} b$, $Z = A^{-1}\Delta C$. Cost: m + 1 solves and an m × m LU, against a new
+    /// n × n factorisation. False (`rhs` untouched) where the capacitance matrix
+    /// $I + E^\mathsf T Z$ is near singular (refactorise then).
+    pub fn solve_updated(&self, change: &Mat<f64>, columns: &[usize], rhs: &mut Mat<f64>) -> bool {
+        let m = columns.len();
+        let mut z = change.clone();
+        self.solve_in_place(&mut z);
+        let capacitance = Mat::<f64>::from_fn(m, m, |a, b| z[(columns[a], b)] + if a == b { 1.0 } else { 0.0 });
+        let factors = capacitance.partial_piv_lu();
+        let (smallest, largest) = pivot_range(factors.U().diagonal().column_vector().iter().map(|d| d.abs()));
+        if !(smallest.is_finite() && smallest > UPDATE_PIVOT_RATIO * largest) {
+            return false;
+        }
+        let mut y = rhs.clone();
+        self.solve_in_place(&mut y);
+        let mut t = Mat::<f64>::from_fn(m, y.ncols(), |a, c| y[(columns[a], c)]);
+        factors.solve_in_place_with_conj(Conj::No, t.as_mut());
+        *rhs = &y - &z * &t;
+        true
+    }
+}
+
 /// The f64 LU of `matrix`, refused where it is singular.
 fn double(matrix: &Mat<f64>) -> Result<PartialPivLu<f64>> {
     let lu = matrix.partial_piv_lu();
@@ -189,6 +219,26 @@ fn refine(matrix: &Mat<f64>, single: &PartialPivLu<f32>, rhs: &mut Mat<f64>) -> 
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    #[test]
+    fn a_column_update_solves_the_changed_system() {
+        for n in [60, MIXED_PRECISION_FROM + 10] {
+            let a = influence_like(n);
+            let columns = [3, 17, n - 1];
+            let change = Mat::from_fn(n, 3, |i, k| 0.2 * ((i + 7 * k) as f64 * 0.3).sin());
+            let mut changed = a.clone();
+            for (k, &j) in columns.iter().enumerate() {
+                for i in 0..n {
+                    changed[(i, j)] += change[(i, k)];
+                }
+            }
+            let b = Mat::from_fn(n, 2, |i, c| (i as f64 * 0.11 + c as f64).cos());
+            let mut x = b.clone();
+            assert!(DenseLu::new(a).unwrap().solve_updated(&change, &columns, &mut x));
+            let r = &b - &changed * &x;
+            assert!((0..n).all(|i| r[(i, 0)].abs() < 1e-12 && r[(i, 1)].abs() < 1e-12));
+        }
+    }
 
     /// A nonsymmetric, diagonally heavy matrix like an influence matrix's.
     fn influence_like(n: usize) -> Mat<f64> {

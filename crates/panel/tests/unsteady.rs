@@ -317,3 +317,25 @@ fn an_impulsive_start_follows_ptera_from_two_chords_on() {
         }
     }
 }
+
+/// A rigid motion keeps its first factorisation and updates it for the newest wake rings
+/// (Woodbury): the strengths and loads of a pitching and plunging wing, with a prescribed and a
+/// free wake, are those of assembling and factorising every step, to 1e-10 of the largest.
+#[test]
+fn the_rigid_update_gives_the_refactorised_strengths() {
+    for wake in [WakeModel::Prescribed, WakeModel::Free] {
+        let run = |update: bool| {
+            let motion = wing(4.0, 4, 8, 0.05).with_pitch(0.1, 3.0).unwrap().with_plunge(0.05, 2.0).unwrap();
+            let options = UvlmOptions::new(5.0).with_wake(wake).with_factorisation_update(update);
+            let mut w = UnsteadyLattice::new(motion, reference(4.0), options).unwrap();
+            let loads = w.run_for(1.0).unwrap();
+            assert_eq!(w.factorisations(), if update { 1 } else { loads.len() });
+            (w.circulation().to_vec(), lift(&loads))
+        };
+        let ((gamma, lift), (gamma0, lift0)) = (run(true), run(false));
+        let size = gamma0.iter().fold(0.0f64, |m, g| m.max(g.abs()));
+        assert!(gamma.iter().zip(&gamma0).all(|(a, b)| (a - b).abs() <= 1e-10 * size));
+        let size = lift0.iter().fold(0.0f64, |m, g| m.max(g.abs()));
+        assert!(lift.iter().zip(&lift0).all(|(a, b)| (a - b).abs() <= 1e-10 * size), "{wake:?}");
+    }
+}

@@ -98,6 +98,10 @@ pub struct UvlmOptions {
     pub max_wake_rows: Option<usize>,
     /// The most memory the dense matrices and the wake's stored influences may take, bytes.
     pub memory_limit: u64,
+    /// For a rigid motion ([`Motion::is_rigid`]), keep the first step's factorisation and update
+    /// it by the change of the newest wake rings' columns (the Woodbury identity) instead of
+    /// assembling and factorising every step: the same strengths to rounding.
+    pub update_factorisation: bool,
 }
 
 impl UvlmOptions {
@@ -112,6 +116,7 @@ impl UvlmOptions {
             core: VortexCore::DEFAULT,
             max_wake_rows: None,
             memory_limit: DEFAULT_MEMORY_LIMIT,
+            update_factorisation: true,
         }
     }
 
@@ -133,6 +138,12 @@ impl UvlmOptions {
     /// These options with another core.
     pub fn with_core(self, core: VortexCore) -> Self {
         Self { core, ..self }
+    }
+
+    /// These options with the rigid motion's factorisation update on or off
+    /// ([`UvlmOptions::update_factorisation`]).
+    pub fn with_factorisation_update(self, update_factorisation: bool) -> Self {
+        Self { update_factorisation, ..self }
     }
 
     /// These options keeping at most `rows` wake rows per surface.
@@ -257,7 +268,10 @@ pub struct UnsteadyLattice<M: Motion> {
     gamma: Vec<f64>,
     wakes: Vec<Wake>,
     lu: Option<std::sync::Arc<DenseLu>>,
+    /// For a rigid motion, the newest wake rings' columns of the factorised matrix.
+    shed: Option<Mat<f64>>,
     cache: Option<WakeCache>,
+    factorisations: usize,
 }
 
 impl<M: Motion> UnsteadyLattice<M> {
@@ -314,7 +328,9 @@ impl<M: Motion> UnsteadyLattice<M> {
             gamma: vec![0.0; unknowns],
             wakes,
             lu: None,
+            shed: None,
             cache,
+            factorisations: 0,
         })
     }
 
@@ -331,6 +347,12 @@ impl<M: Motion> UnsteadyLattice<M> {
     /// The rings on the surfaces.
     pub fn rings(&self) -> usize {
         self.gamma.len()
+    }
+
+    /// The influence matrices assembled and factorised so far (one for a stationary or, with
+    /// [`UvlmOptions::update_factorisation`], a rigid motion; one a step otherwise).
+    pub fn factorisations(&self) -> usize {
+        self.factorisations
     }
 
     /// The rings in the wakes.
@@ -421,19 +443,29 @@ impl<M: Motion> UnsteadyLattice<M> {
             let at_force = velocity.split_off(control.len());
             (velocity.iter().zip(&normals).map(|(v, n)| v.dot(n)).collect(), Some(at_force))
         };
-        let lu = match (&self.lu, &self.cache) {
-            (Some(lu), Some(_)) => lu.clone(),
-            _ => {
-                let lu = std::sync::Arc::new(DenseLu::new(self.influence_matrix(&control, &normals, core2))?);
-                self.lu = Some(lu.clone());
-                lu
-            }
-        };
         let n = control.len();
         let mut rhs = Mat::<f64>::from_fn(n, 1, |i, _| {
             -(freestream - control_velocities[i]).dot(&normals[i]) - wake_at_control[i]
         });
-        lu.solve_in_place(&mut rhs);
+        let rigid = self.motion.is_rigid() && self.options.update_factorisation;
+        let updated = match (&self.lu, &self.cache, &self.shed) {
+            (Some(lu), Some(_), _) => {
+                lu.solve_in_place(&mut rhs);
+                true
+            }
+            (Some(lu), None, Some(shed)) if rigid => {
+                let now = self.shed_columns(&control, &normals, core2);
+                lu.solve_updated(&(now - shed), &self.trailing_edge_rings(), &mut rhs)
+            }
+            _ => false,
+        };
+        if !updated {
+            let lu = std::sync::Arc::new(DenseLu::new(self.influence_matrix(&control, &normals, core2))?);
+            lu.solve_in_place(&mut rhs);
+            self.shed = rigid.then(|| self.shed_columns(&control, &normals, core2));
+            self.lu = Some(lu);
+            self.factorisations += 1;
+        }
         let gamma: Vec<f64> = (0..n).map(|i| rhs[(i, 0)]).collect();
         if gamma.iter().any(|g| !g.is_finite()) {
             return Err(PanelError::NonFinite("ring strengths"));
@@ -543,6 +575,35 @@ impl<M: Motion> UnsteadyLattice<M> {
             }
         }
         out
+    }
+
+    /// The index of each trailing-edge ring, surface after surface: the columns the newest wake
+    /// rings join.
+    fn trailing_edge_rings(&self) -> Vec<usize> {
+        self.rings
+            .iter()
+            .zip(&self.offsets)
+            .flat_map(|(r, o)| (0..r.spanwise).map(move |j| o + (r.chordwise - 1) * r.spanwise + j))
+            .collect()
+    }
+
+    /// The newest wake rings' part of the influence matrix's trailing-edge columns (n × the
+    /// trailing-edge rings): what changes between the steps of a rigid motion, whose surfaces'
+    /// influences on one another do not.
+    fn shed_columns(&self, control: &[Vector3<f64>], normals: &[Vector3<f64>], core2: f64) -> Mat<f64> {
+        let shed: Vec<[Vector3<f64>; 4]> = self
+            .wakes
+            .iter()
+            .flat_map(|w| {
+                (0..w.rows[0].len() - 1).map(move |j| [w.rows[0][j], w.rows[0][j + 1], w.rows[1][j + 1], w.rows[1][j]])
+            })
+            .collect();
+        let rows: Vec<Vec<f64>> = control
+            .par_iter()
+            .zip(normals)
+            .map(|(p, n)| shed.iter().map(|c| ring_velocity(p, c, core2).dot(n)).collect())
+            .collect();
+        Mat::from_fn(control.len(), shed.len(), |i, k| rows[i][k])
     }
 
     fn influence_matrix(&self, control: &[Vector3<f64>], normals: &[Vector3<f64>], core2: f64) -> Mat<f64> {

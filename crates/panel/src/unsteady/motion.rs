@@ -28,6 +28,13 @@ pub trait Motion {
     fn is_stationary(&self) -> bool {
         false
     }
+
+    /// Whether the surfaces move together as one rigid body at every time (translating and
+    /// rotating, not changing shape or their places on one another): their influences on one
+    /// another then never change, and the solver updates its factorisation for the wake alone.
+    fn is_rigid(&self) -> bool {
+        self.is_stationary()
+    }
 }
 
 /// A rigid set of surfaces at angle of attack `alpha` (nose up about the y axis through the
@@ -121,6 +128,10 @@ impl Motion for RigidMotion {
 
     fn is_stationary(&self) -> bool {
         self.pitch.is_none() && self.plunge.is_none()
+    }
+
+    fn is_rigid(&self) -> bool {
+        true
     }
 }
 
