@@ -85,6 +85,10 @@ pub struct UnsteadyArgs {
     /// The pitch axis, chords aft of the leading edge.
     #[arg(long = "pivot-chords", value_name = "X", default_value_t = 0.25, allow_negative_numbers = true)]
     pub pivot: f64,
+    /// The wake's far field by a Barnes–Hut tree opened at this angle θ (0 to 1; the error falls
+    /// as θ², about 1e-3 of the wake's largest velocity at 0.25); every ring directly without it.
+    #[arg(long, value_name = "THETA")]
+    pub wake_tree: Option<f64>,
     /// The file written.
     #[arg(long, short = 'o', value_name = "FILE.csv")]
     pub out: PathBuf,
@@ -193,7 +197,10 @@ pub fn run(args: &UnsteadyArgs) -> Result<()> {
         return Err(format!("{steps} steps is more than this command runs (100 000): shorten the run").into());
     }
     let reference = Reference { area: a.span * a.chord, chord: a.chord, span: a.span, point: quarter };
-    let options = UvlmOptions::new(a.speed).with_step(step);
+    let mut options = UvlmOptions::new(a.speed).with_step(step);
+    if let Some(theta) = a.wake_tree {
+        options = options.with_wake_tree(theta);
+    }
     let mut wing = UnsteadyLattice::new(motion, reference, options).map_err(input)?;
     let start = Instant::now();
     // run_for's steps, one at a time for the progress bar.

@@ -70,7 +70,7 @@ fn bench(c: &mut Criterion) {
 /// impulsive start (160 steps, wake kept: the stationary wing reuses its factorisation and the
 /// wake's influences), the same run pitching (the first factorisation updated for the newest wake
 /// rings each step, and, for comparison, every step assembled and factorised; the wake evaluated
-/// directly),
+/// directly, and by its tree at θ = 0.1),
 /// and the steady lattice's solve of the same wing as the reference.
 fn unsteady(c: &mut Criterion) {
     use morph_panel::unsteady::{RigidMotion, SurfaceGrid, UnsteadyLattice, UvlmOptions};
@@ -83,11 +83,16 @@ fn unsteady(c: &mut Criterion) {
     group.bench_function("impulsive", |b| {
         b.iter(|| UnsteadyLattice::new(motion(), reference, UvlmOptions::new(1.0)).unwrap().run_for(20.0).unwrap())
     });
-    for (name, update) in [("pitching", true), ("pitching_refactorised", false)] {
+    for (name, update, tree) in
+        [("pitching", true, None), ("pitching_refactorised", false, None), ("pitching_wake_tree_0.1", true, Some(0.1))]
+    {
         group.bench_function(name, |b| {
             b.iter(|| {
                 let m = motion().with_pitch(0.02, 0.5).unwrap();
-                let options = UvlmOptions::new(1.0).with_factorisation_update(update);
+                let mut options = UvlmOptions::new(1.0).with_factorisation_update(update);
+                if let Some(theta) = tree {
+                    options = options.with_wake_tree(theta);
+                }
                 UnsteadyLattice::new(m, reference, options).unwrap().run_for(20.0).unwrap()
             })
         });

@@ -339,3 +339,35 @@ fn the_rigid_update_gives_the_refactorised_strengths() {
         assert!(lift.iter().zip(&lift0).all(|(a, b)| (a - b).abs() <= 1e-10 * size), "{wake:?}");
     }
 }
+
+/// The wake's tree (`UvlmOptions::wake_tree`): opened everywhere (θ = 0) it is the direct sum,
+/// for a pitching wing's prescribed wake (old rows in tree blocks carried with the flow) and a
+/// free wake (one tree a step); at θ = 0.05 the lift stays within 2e-4 of the largest (measured
+/// 8e-5 on the 8 × 16 AR 5 case of `docs/performance.md`) and falls as θ shrinks.
+#[test]
+fn the_wake_tree_is_the_direct_sum_when_opened_and_close_when_not() {
+    let run = |wake: WakeModel, tree: Option<f64>, steps: usize| {
+        let motion = wing(4.0, 4, 8, 0.05).with_pitch(0.05, 0.8).unwrap();
+        let mut options = UvlmOptions::new(1.0).with_wake(wake).with_step(0.125);
+        if let Some(theta) = tree {
+            options = options.with_wake_tree(theta);
+        }
+        let mut w = UnsteadyLattice::new(motion, reference(4.0), options).unwrap();
+        lift(&(0..steps).map(|_| w.advance().unwrap()).collect::<Vec<_>>())
+    };
+    let largest_difference = |a: &[f64], b: &[f64]| {
+        let size = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / size
+    };
+    // 160 steps: the prescribed wake has its oldest rows in two blocks by the end.
+    let direct = run(WakeModel::Prescribed, None, 160);
+    assert!(largest_difference(&direct, &run(WakeModel::Prescribed, Some(0.0), 160)) < 1e-12);
+    let (fine, coarse) = (
+        largest_difference(&direct, &run(WakeModel::Prescribed, Some(0.05), 160)),
+        largest_difference(&direct, &run(WakeModel::Prescribed, Some(0.3), 160)),
+    );
+    assert!(fine < 2e-4 && fine < coarse, "{fine} {coarse}");
+    let free = run(WakeModel::Free, None, 40);
+    assert!(largest_difference(&free, &run(WakeModel::Free, Some(0.0), 40)) < 1e-12);
+    assert!(largest_difference(&free, &run(WakeModel::Free, Some(0.05), 40)) < 2e-4);
+}

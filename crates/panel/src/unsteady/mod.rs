@@ -42,6 +42,7 @@ mod grid;
 mod motion;
 mod sheet;
 pub mod theory;
+mod tree;
 
 pub use grid::SurfaceGrid;
 pub use motion::{Motion, RigidMotion, SurfaceState};
@@ -59,6 +60,7 @@ use nalgebra::Vector3;
 use rayon::prelude::*;
 use sheet::{ring_velocity, Sheet};
 use std::collections::VecDeque;
+use tree::SegmentTree;
 
 /// The share of its first step the newest wake row moves: Katz & Plotkin (§13.8, and the
 /// two-dimensional lumped-vortex method of §13.7) put the latest shed vortex 0.2–0.3 of
@@ -98,6 +100,11 @@ pub struct UvlmOptions {
     pub max_wake_rows: Option<usize>,
     /// The most memory the dense matrices and the wake's stored influences may take, bytes.
     pub memory_limit: u64,
+    /// The wake's far field by a Barnes–Hut tree opened at this angle (a cluster of rings of
+    /// radius s at distance R is taken as its doublets' moment and first moment where s < θR; the
+    /// error falls as θ²); `None` evaluates every ring. Applies to the wake's velocity at the
+    /// surfaces (a moving surface's) and, for a free wake, to every ring's at the wake.
+    pub wake_tree: Option<f64>,
     /// For a rigid motion ([`Motion::is_rigid`]), keep the first step's factorisation and update
     /// it by the change of the newest wake rings' columns (the Woodbury identity) instead of
     /// assembling and factorising every step: the same strengths to rounding.
@@ -117,6 +124,7 @@ impl UvlmOptions {
             max_wake_rows: None,
             memory_limit: DEFAULT_MEMORY_LIMIT,
             update_factorisation: true,
+            wake_tree: None,
         }
     }
 
@@ -144,6 +152,11 @@ impl UvlmOptions {
     /// ([`UvlmOptions::update_factorisation`]).
     pub fn with_factorisation_update(self, update_factorisation: bool) -> Self {
         Self { update_factorisation, ..self }
+    }
+
+    /// These options with the wake's far field by a tree opened at `theta` ([`UvlmOptions::wake_tree`]).
+    pub fn with_wake_tree(self, theta: f64) -> Self {
+        Self { wake_tree: Some(theta), ..self }
     }
 
     /// These options keeping at most `rows` wake rows per surface.
@@ -182,6 +195,13 @@ impl UvlmOptions {
         }
         if self.max_wake_rows == Some(0) {
             return Err(PanelError::Flow { name: "max_wake_rows", value: 0.0, valid: "at least 1" });
+        }
+        if let Some(theta) = self.wake_tree {
+            if !(0.0..=1.0).contains(&theta) {
+                return Err(PanelError::Flow {
+                    name: "wake tree's opening angle", value: theta, valid: "0 ≤ θ ≤ 1"
+                });
+            }
         }
         Ok(())
     }
@@ -272,7 +292,24 @@ pub struct UnsteadyLattice<M: Motion> {
     shed: Option<Mat<f64>>,
     cache: Option<WakeCache>,
     factorisations: usize,
+    /// The prescribed wake's far field with [`UvlmOptions::wake_tree`]: trees of blocks of old
+    /// rows, built once and carried with the freestream, and how many of each wake's oldest ring
+    /// rows they hold.
+    forest: Vec<Block>,
+    in_blocks: Vec<usize>,
 }
+
+/// A block of a prescribed wake's old ring rows as a tree, and the time it was built at: since
+/// then its rows have moved with the freestream alone.
+#[derive(Debug, Clone)]
+struct Block {
+    tree: SegmentTree,
+    built: f64,
+}
+
+/// Ring rows a tree block of a prescribed wake holds; rows newer than twice this are evaluated
+/// directly.
+const BLOCK_ROWS: usize = 32;
 
 impl<M: Motion> UnsteadyLattice<M> {
     /// The lattice of `motion` at rest at time 0, about to start impulsively.
@@ -317,6 +354,7 @@ impl<M: Motion> UnsteadyLattice<M> {
             .map(|r| Wake { rows: VecDeque::from([r.trailing_edge().to_vec()]), strengths: VecDeque::new() })
             .collect();
         let cache = (motion.is_stationary() && options.wake == WakeModel::Prescribed).then(WakeCache::default);
+        let surfaces = rings.len();
         Ok(Self {
             motion,
             options,
@@ -331,6 +369,8 @@ impl<M: Motion> UnsteadyLattice<M> {
             shed: None,
             cache,
             factorisations: 0,
+            forest: Vec::new(),
+            in_blocks: vec![0; surfaces],
         })
     }
 
@@ -387,7 +427,11 @@ impl<M: Motion> UnsteadyLattice<M> {
             WakeModel::Free => {
                 let targets: Vec<Vector3<f64>> =
                     self.wakes.iter().flat_map(|w| w.rows.iter().flatten().copied()).collect();
-                Some(self.full_sheet().velocities(&targets, core2))
+                let sheet = self.full_sheet();
+                Some(match self.options.wake_tree {
+                    Some(theta) => SegmentTree::new(&sheet, theta).velocities(&targets, core2),
+                    None => sheet.velocities(&targets, core2),
+                })
             }
         };
         let mut k = 0;
@@ -425,6 +469,8 @@ impl<M: Motion> UnsteadyLattice<M> {
                 }
             }
         }
+
+        self.grow_forest();
 
         // 3. Solve for the rings' strengths.
         let control: Vec<Vector3<f64>> = self.rings.iter().flat_map(|r| r.control.iter().copied()).collect();
@@ -501,6 +547,35 @@ impl<M: Motion> UnsteadyLattice<M> {
 
     /// The surfaces' bound segments that carry force (every one but the trailing edge's, which
     /// cancels against the newest wake row), with their rings' strengths.
+    /// Whether the wake's far field goes through tree blocks carried with the flow: a tree, a
+    /// prescribed wake kept whole, surfaces that move (a stationary one stores its wake's
+    /// influences).
+    fn uses_forest(&self) -> bool {
+        self.options.wake_tree.is_some()
+            && self.options.wake == WakeModel::Prescribed
+            && self.options.max_wake_rows.is_none()
+            && self.cache.is_none()
+    }
+
+    /// Moves each wake's oldest rows into a tree block once more than two blocks' worth lie
+    /// outside the blocks.
+    fn grow_forest(&mut self) {
+        let Some(theta) = self.options.wake_tree.filter(|_| self.uses_forest()) else { return };
+        for (wake, blocked) in self.wakes.iter().zip(self.in_blocks.iter_mut()) {
+            // Ring rows 1.. are old (row 0 is in the matrix); rows L − blocked .. L − 1 are blocked.
+            let free = wake.strengths.len() - *blocked;
+            if free < 1 + 2 * BLOCK_ROWS {
+                continue;
+            }
+            let first = free - BLOCK_ROWS;
+            let rows: Vec<&[Vector3<f64>]> = (first..=free).map(|r| wake.rows[r].as_slice()).collect();
+            let mut sheet = Sheet::default();
+            sheet.add(&rows, |r, j| wake.strengths[first + r][j], &[]);
+            self.forest.push(Block { tree: SegmentTree::new(&sheet, theta), built: self.time });
+            *blocked += BLOCK_ROWS;
+        }
+    }
+
     fn surface_sheet(&self, gamma: &[f64]) -> Sheet {
         let mut sheet = Sheet::default();
         for (rings, offset) in self.rings.iter().zip(&self.offsets) {
@@ -550,22 +625,41 @@ impl<M: Motion> UnsteadyLattice<M> {
 
     /// The velocity the wake rings older than the newest row induce at `targets`.
     fn old_wake_velocities(&self, targets: &[Vector3<f64>], core2: f64) -> Vec<Vector3<f64>> {
+        // The rows not in blocks (all of them without the forest).
         let mut sheet = Sheet::default();
-        for wake in &self.wakes {
-            let rows: Vec<&[Vector3<f64>]> = wake.rows.iter().map(|r| r.as_slice()).collect();
+        for (wake, blocked) in self.wakes.iter().zip(&self.in_blocks) {
+            let rows: Vec<&[Vector3<f64>]> =
+                wake.rows.iter().take(wake.rows.len() - blocked).map(|r| r.as_slice()).collect();
             sheet.add(&rows, |r, j| if r == 0 { 0.0 } else { wake.strengths[r][j] }, &[]);
         }
+        let tree = self.options.wake_tree.filter(|_| !self.uses_forest()).map(|theta| SegmentTree::new(&sheet, theta));
+        let speed = self.options.airspeed;
+        let field = |points: &[Vector3<f64>]| {
+            let mut v = match &tree {
+                Some(tree) => tree.velocities(points, core2),
+                None => sheet.velocities(points, core2),
+            };
+            for block in &self.forest {
+                // The block has moved downstream since it was built: the targets move upstream.
+                let shift = Vector3::new(speed * (self.time - block.built), 0.0, 0.0);
+                let moved: Vec<Vector3<f64>> = points.iter().map(|p| p - shift).collect();
+                for (v, u) in v.iter_mut().zip(block.tree.velocities(&moved, core2)) {
+                    *v += u;
+                }
+            }
+            v
+        };
         // A wake symmetric about y = 0 induces at a target's mirror image the mirror image of its
         // velocity there: the targets on the left with a partner on the right are not evaluated.
         let scale = 1e-9 * self.reference.span.max(self.reference.chord);
         if !self.wakes.iter().all(|w| w.is_symmetric(scale)) {
-            return sheet.velocities(targets, core2);
+            return field(targets);
         }
         let partners = mirror_partners(targets, scale);
         let evaluated: Vec<usize> = (0..targets.len()).filter(|&i| partners[i].is_none()).collect();
         let points: Vec<Vector3<f64>> = evaluated.iter().map(|&i| targets[i]).collect();
         let mut out = vec![Vector3::zeros(); targets.len()];
-        for (&i, v) in evaluated.iter().zip(sheet.velocities(&points, core2)) {
+        for (&i, v) in evaluated.iter().zip(field(&points)) {
             out[i] = v;
         }
         for (i, partner) in partners.iter().enumerate() {
