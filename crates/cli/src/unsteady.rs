@@ -24,7 +24,7 @@
 use crate::{input, Result};
 use clap::{Args, ValueEnum};
 use morph_dynamics::geometry::Reference;
-use morph_dynamics::panel::unsteady::{RigidMotion, SurfaceGrid, UnsteadyLattice, UvlmOptions};
+use morph_dynamics::panel::unsteady::{RigidMotion, SurfaceGrid, UnsteadyLattice, UvlmOptions, WakeModel};
 use nalgebra::Vector3;
 use std::f64::consts::PI;
 use std::fmt::Write as _;
@@ -85,10 +85,15 @@ pub struct UnsteadyArgs {
     /// The pitch axis, chords aft of the leading edge.
     #[arg(long = "pivot-chords", value_name = "X", default_value_t = 0.25, allow_negative_numbers = true)]
     pub pivot: f64,
-    /// The wake's far field by a Barnes–Hut tree opened at this angle θ (0 to 1; the error falls
-    /// as θ², about 1e-3 of the wake's largest velocity at 0.25); every ring directly without it.
+    /// The wake's far field by a Barnes–Hut tree opened at this angle θ (0 to 1; a pitching
+    /// wing's lift within about 1e-3 of its peak at 0.1, 1e-4 at 0.05); every segment directly
+    /// without it.
     #[arg(long, value_name = "THETA")]
     pub wake_tree: Option<f64>,
+    /// Let the wake roll up, each vertex moving with the local velocity (a free wake), instead
+    /// of with the freestream.
+    #[arg(long)]
+    pub free_wake: bool,
     /// The file written.
     #[arg(long, short = 'o', value_name = "FILE.csv")]
     pub out: PathBuf,
@@ -200,6 +205,9 @@ pub fn run(args: &UnsteadyArgs) -> Result<()> {
     let mut options = UvlmOptions::new(a.speed).with_step(step);
     if let Some(theta) = a.wake_tree {
         options = options.with_wake_tree(theta);
+    }
+    if a.free_wake {
+        options = options.with_wake(WakeModel::Free);
     }
     let mut wing = UnsteadyLattice::new(motion, reference, options).map_err(input)?;
     let start = Instant::now();
