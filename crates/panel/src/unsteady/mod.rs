@@ -100,10 +100,12 @@ pub struct UvlmOptions {
     pub max_wake_rows: Option<usize>,
     /// The most memory the dense matrices and the wake's stored influences may take, bytes.
     pub memory_limit: u64,
-    /// The wake's far field by a Barnes–Hut tree opened at this angle (a cluster of rings of
-    /// radius s at distance R is taken as its doublets' moment and first moment where s < θR; the
-    /// error falls as θ²); `None` evaluates every ring. Applies to the wake's velocity at the
-    /// surfaces (a moving surface's) and, for a free wake, to every ring's at the wake.
+    /// The wake's far field by a Barnes–Hut tree opened at this angle θ, 0 to 1 (a cluster of the
+    /// wake's net vortex segments of radius s at distance R acts as its vortex elements' sum and
+    /// first moment where s < θR; the error falls as θ²; θ = 0 is the direct sum); `None` sums
+    /// every segment directly. Applies to the old wake's velocity at moving surfaces (a prescribed
+    /// wake kept whole goes into tree blocks carried with the flow) and, for a free wake, to every
+    /// ring's velocity at the wake's vertices.
     pub wake_tree: Option<f64>,
     /// For a rigid motion ([`Motion::is_rigid`]), keep the first step's factorisation and update
     /// it by the change of the newest wake rings' columns (the Woodbury identity) instead of
@@ -545,8 +547,6 @@ impl<M: Motion> UnsteadyLattice<M> {
         Ok(((duration - self.time) / self.step - 1e-9).ceil().max(0.0) as usize)
     }
 
-    /// The surfaces' bound segments that carry force (every one but the trailing edge's, which
-    /// cancels against the newest wake row), with their rings' strengths.
     /// Whether the wake's far field goes through tree blocks carried with the flow: a tree, a
     /// prescribed wake kept whole, surfaces that move (a stationary one stores its wake's
     /// influences).
@@ -576,6 +576,8 @@ impl<M: Motion> UnsteadyLattice<M> {
         }
     }
 
+    /// The surfaces' bound segments that carry force (every one but the trailing edge's, which
+    /// cancels against the newest wake row), with their rings' strengths.
     fn surface_sheet(&self, gamma: &[f64]) -> Sheet {
         let mut sheet = Sheet::default();
         for (rings, offset) in self.rings.iter().zip(&self.offsets) {

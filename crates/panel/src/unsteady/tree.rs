@@ -6,8 +6,8 @@
 //! edges and starting rows most). Far away, a segment of strength Γ from $\mathbf a$ to
 //! $\mathbf b$ induces what a vortex element $\boldsymbol\alpha = \Gamma(\mathbf b - \mathbf a)$ at its
 //! midpoint does, $\mathbf v = \frac{1}{4\pi}\,\boldsymbol\alpha \times \mathbf R / R^3$ (its own next term
-//! falls as $(L/R)^2$). The segments are sorted into a binary tree (each node split at the median
-//! of its longest side); each node keeps the sum of its elements $\mathbf A$ about its centre
+//! falls as $(L/R)^2$). The segments are sorted along a Morton (Z-order) curve of their midpoints
+//! and the tree halves each node's range of that order; each node keeps the sum of its elements $\mathbf A$ about its centre
 //! $\mathbf C$ and their first moments $T = \sum_k \boldsymbol\alpha_k \otimes (\mathbf c_k - \mathbf C)$, so a
 //! node seen from $\mathbf r$ induces $\frac{1}{4\pi}[\mathbf A \times \mathbf f(\mathbf R) - \operatorname{ax}(T J(\mathbf R))]$
 //! with $\mathbf R = \mathbf r - \mathbf C$, $\mathbf f = \mathbf R / R^3$, $J = \partial\mathbf f/\partial\mathbf R$ and
