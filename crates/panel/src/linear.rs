@@ -143,20 +143,20 @@ impl DenseLu {
     /// n × n factorisation. False (`rhs` untouched) where the capacitance matrix
     /// $I + E^\mathsf T Z$ is near singular (refactorise then).
     pub fn solve_updated(&self, change: &Mat<f64>, columns: &[usize], rhs: &mut Mat<f64>) -> bool {
-        let m = columns.len();
-        let mut z = change.clone();
-        self.solve_in_place(&mut z);
+        let (n, m, k) = (rhs.nrows(), columns.len(), rhs.ncols());
+        // Z and y in one solve: [ΔC | b] (one pass of the factors, one refinement loop).
+        let mut zy = Mat::<f64>::from_fn(n, m + k, |i, c| if c < m { change[(i, c)] } else { rhs[(i, c - m)] });
+        self.solve_in_place(&mut zy);
+        let (z, y) = (zy.subcols(0, m), zy.subcols(m, k));
         let capacitance = Mat::<f64>::from_fn(m, m, |a, b| z[(columns[a], b)] + if a == b { 1.0 } else { 0.0 });
         let factors = capacitance.partial_piv_lu();
         let (smallest, largest) = pivot_range(factors.U().diagonal().column_vector().iter().map(|d| d.abs()));
         if !(smallest.is_finite() && smallest > UPDATE_PIVOT_RATIO * largest) {
             return false;
         }
-        let mut y = rhs.clone();
-        self.solve_in_place(&mut y);
-        let mut t = Mat::<f64>::from_fn(m, y.ncols(), |a, c| y[(columns[a], c)]);
+        let mut t = Mat::<f64>::from_fn(m, k, |a, c| y[(columns[a], c)]);
         factors.solve_in_place_with_conj(Conj::No, t.as_mut());
-        *rhs = &y - &z * &t;
+        *rhs = y - z * &t;
         true
     }
 }
