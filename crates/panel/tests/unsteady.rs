@@ -343,7 +343,7 @@ fn the_rigid_update_gives_the_refactorised_strengths() {
 /// The wake's tree (`UvlmOptions::wake_tree`): opened everywhere (θ = 0) it is the direct sum,
 /// for a pitching wing's prescribed wake (old rows in tree blocks carried with the flow) and a
 /// free wake (one tree a step); at θ = 0.05 the lift stays within 2e-4 of the largest (measured
-/// 8e-5 on the 8 × 16 AR 5 case of `docs/performance.md`) and falls as θ shrinks.
+/// 7e-5 on the 8 × 16 AR 5 case of `docs/performance.md`) and falls as θ shrinks.
 #[test]
 fn the_wake_tree_is_the_direct_sum_when_opened_and_close_when_not() {
     let run = |wake: WakeModel, tree: Option<f64>, steps: usize| {

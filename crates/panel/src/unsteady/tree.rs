@@ -55,12 +55,13 @@ pub(crate) struct SegmentTree {
 const PARALLEL_BUILD: usize = 4096;
 
 impl SegmentTree {
-    /// The tree of `sheet`'s nonzero segments, opened at angle `theta`.
+    /// The tree of `sheet`'s segments, opened at angle `theta`. Zero-strength segments are kept:
+    /// the tree's shape then follows the geometry alone, not which differences of strengths
+    /// round to exactly zero.
     pub(crate) fn new(sheet: &Sheet, theta: f64) -> Self {
         let all: Vec<Segment> = sheet
             .segments
             .iter()
-            .filter(|s| s.2 != 0.0)
             .map(|&(a, b, g)| (sheet.vertices[a as usize], sheet.vertices[b as usize], g))
             .collect();
         let mid: Vec<Vector3<f64>> = all.iter().map(|(a, b, _)| (a + b) / 2.0).collect();
