@@ -2,7 +2,7 @@
 //! indicial lift, and the impulsively started rectangular wing.
 
 use morph_geometry::{Lattice, LiftingSurface, MorphParameters, Reference, Spacing};
-use morph_panel::unsteady::theory::{theodorsen_lift, wagner};
+use morph_panel::unsteady::theory::{garrick_thrust, theodorsen_lift, wagner};
 use morph_panel::unsteady::{RigidMotion, SurfaceGrid, UnsteadyLattice, UnsteadyLoads, UvlmOptions, WakeModel};
 use morph_panel::VortexCore;
 use morph_panel::{FlowCondition, VlmOptions, VortexLattice};
@@ -26,30 +26,53 @@ fn lift(history: &[UnsteadyLoads]) -> Vec<f64> {
     history.iter().map(|h| h.loads.coefficients.lift).collect()
 }
 
-#[test]
-fn steady_limit_is_the_steady_lattice() {
-    // Same rings (uniform panels, bound vortex at the quarter panel), same core; the unsteady wing
-    // runs 80 chords with a step of one chord so that its wake is all one strength and long.
-    let (span, nc, ns, alpha) = (4.0, 4, 6, 4f64.to_radians());
-    let mut unsteady =
-        UnsteadyLattice::new(wing(span, nc, 2 * ns, alpha), reference(span), UvlmOptions::new(10.0).with_step(0.1))
-            .unwrap();
-    let last = unsteady.run_for(8.0).unwrap().pop().unwrap();
-
+/// The steady lattice of the same rings and core, at `alpha`.
+fn steady_lift(span: f64, chordwise: usize, strips: usize, alpha: f64) -> morph_panel::VlmSolution {
     let mut surface = LiftingSurface::new(
         MorphParameters::rectangular(span, 1.0, 0.12).wing("wing").unwrap(),
-        nc,
-        ns,
+        chordwise,
+        strips / 2,
         Spacing::Uniform,
     );
     surface.chord_spacing = Spacing::Uniform;
     let steady = VortexLattice::new(Lattice::new(&[surface]).unwrap(), reference(span), VlmOptions::default()).unwrap();
-    let s = steady.solve(&FlowCondition::new(10.0, alpha)).unwrap();
-    let (cl, cm) = (last.loads.coefficients.lift, last.loads.coefficients.pitch);
-    // Measured: C_L within 0.12 %, C_Di within 0.4 %, C_m within 2e-4 (a small absolute value).
-    assert!((cl / s.total.coefficients.lift - 1.0).abs() < 0.005);
-    assert!((last.loads.coefficients.drag / s.total.coefficients.drag - 1.0).abs() < 0.01);
-    assert!((cm - s.total.coefficients.pitch).abs() < 5e-4);
+    steady.solve(&FlowCondition::new(10.0, alpha)).unwrap()
+}
+
+#[test]
+fn steady_limit_is_the_steady_lattice() {
+    // Each wing run 80 chords with a step of one chord, so that its wake is all one strength and
+    // long: Katz & Plotkin's AR 4 (4 × 12 rings) and the impulsive starts' AR 5 and 20 (8 × 16).
+    // Measured: C_L within 0.13 %, 0.12 %, 0.02 %; C_Di within 0.4 %, 0.4 %, 0.7 %; C_m within 1e-4.
+    let alpha = 4f64.to_radians();
+    for (span, nc, strips) in [(4.0, 4, 12), (5.0, 8, 16), (20.0, 8, 16)] {
+        let mut unsteady =
+            UnsteadyLattice::new(wing(span, nc, strips, alpha), reference(span), UvlmOptions::new(10.0).with_step(0.1))
+                .unwrap();
+        let last = unsteady.run_for(8.0).unwrap().pop().unwrap();
+        let s = steady_lift(span, nc, strips, alpha);
+        let (cl, cm) = (last.loads.coefficients.lift, last.loads.coefficients.pitch);
+        assert!((cl / s.total.coefficients.lift - 1.0).abs() < 0.005, "AR {span}: {cl} {}", s.total.coefficients.lift);
+        assert!((last.loads.coefficients.drag / s.total.coefficients.drag - 1.0).abs() < 0.01, "AR {span}");
+        assert!((cm - s.total.coefficients.pitch).abs() < 5e-4, "AR {span}");
+    }
+}
+
+/// Wagner's function in the two-dimensional limit (AR 200, 8 chordwise panels, 16 strips, a
+/// panel's crossing a step): the lift after an impulsive start to 2°, as a share of 2πα, is
+/// Jones's approximation within 2 % from half a chord to 20 chords of travel (measured: +0.7 %,
+/// +0.3 %, −0.7 %, −0.7 %, +0.1 %, −0.8 % at 0.5, 1, 2, 5, 10 and 20 chords).
+#[test]
+fn impulsive_start_is_wagners_in_the_two_dimensional_limit() {
+    let alpha = 2f64.to_radians();
+    let options = UvlmOptions::new(1.0).with_step(0.125).with_wake_tree(0.05);
+    let mut w = UnsteadyLattice::new(wing(200.0, 8, 16, alpha), reference(200.0), options).unwrap();
+    let history = w.run_for(20.0).unwrap();
+    for chords in [0.5, 1.0, 2.0, 5.0, 10.0, 20.0] {
+        let h = &history[(8.0 * chords) as usize - 1];
+        let share = h.loads.coefficients.lift / (2.0 * PI * alpha) / wagner(2.0 * h.time);
+        assert!((share - 1.0).abs() < 0.02, "{chords} chords: {share}");
+    }
 }
 
 /// The lift an impulsively started wing of aspect ratio `ar` at 2° has after `s` semichords of
@@ -92,11 +115,7 @@ fn impulsive_lift_falls_after_the_start_then_rises_to_the_steady_lattice() {
     let lowest = (0..cl.len()).min_by(|&a, &b| cl[a].total_cmp(&cl[b])).unwrap();
     assert!(cl[0] > 2.0 * cl[lowest] && lowest < 8);
     assert!(cl[lowest..].windows(2).all(|p| p[1] >= p[0] - 1e-12));
-    let mut surface =
-        LiftingSurface::new(MorphParameters::rectangular(4.0, 1.0, 0.12).wing("wing").unwrap(), 4, 6, Spacing::Uniform);
-    surface.chord_spacing = Spacing::Uniform;
-    let steady = VortexLattice::new(Lattice::new(&[surface]).unwrap(), reference(4.0), VlmOptions::default()).unwrap();
-    let target = steady.solve(&FlowCondition::new(10.0, alpha)).unwrap().total.coefficients.lift;
+    let target = steady_lift(4.0, 4, 12, alpha).total.coefficients.lift;
     let last = *cl.last().unwrap();
     // After 30 chords: within 0.5 % (the wake follows the freestream, the steady legs the x axis).
     assert!((last / target - 1.0).abs() < 0.005, "{last} {target}");
@@ -158,84 +177,165 @@ fn a_truncated_wake_keeps_its_length() {
     assert_eq!(w.rings(), 8);
 }
 
-/// The first harmonic of `signal` over its last `per_period` samples (one period), as the complex
-/// amplitude of $e^{i\omega t}$.
+/// The first harmonic of `signal` over its last `per_period` samples (about one period), as the
+/// complex amplitude of $e^{i\omega t}$: the least-squares fit of a constant, a cosine and a sine,
+/// which a window of not quite a whole period does not bias.
 fn harmonic(signal: &[f64], times: &[f64], omega: f64, per_period: usize) -> Complex<f64> {
     let n = signal.len();
-    (n - per_period..n).map(|k| signal[k] * Complex::new(0.0, -omega * times[k]).exp()).sum::<Complex<f64>>()
-        * (2.0 / per_period as f64)
+    let (mut normal, mut right) = (nalgebra::Matrix3::<f64>::zeros(), nalgebra::Vector3::<f64>::zeros());
+    for k in n - per_period..n {
+        let row = nalgebra::Vector3::new(1.0, (omega * times[k]).cos(), (omega * times[k]).sin());
+        normal += row * row.transpose();
+        right += row * signal[k];
+    }
+    let c = normal.lu().solve(&right).unwrap();
+    // a cos ωt + b sin ωt = Re((a − ib) e^{iωt})
+    Complex::new(c[1], -c[2])
 }
 
-/// The lift per unit complex amplitude of the motion of a wing of aspect ratio `ar` pitching
-/// about its quarter chord (θ, rad) or plunging (h, chords) at reduced frequency `k`, over its
-/// third period, with `chordwise` panels and `per_period` steps a period.
-fn harmonic_lift(ar: f64, k: f64, plunge: bool, chordwise: usize, per_period: usize) -> Complex<f64> {
+/// A wing of aspect ratio `ar` (unit chord, `chordwise` × 16 rings) pitching about its quarter
+/// chord (θ, rad) or plunging (h, chords) by `amplitude` at reduced frequency `k` from α = 0, over
+/// three periods of `per_period` steps: its lift per unit complex amplitude of the motion and its
+/// mean thrust coefficient over the third period.
+fn oscillating(
+    ar: f64,
+    k: f64,
+    plunge: bool,
+    chordwise: usize,
+    per_period: usize,
+    amplitude: f64,
+) -> (Complex<f64>, f64) {
     let omega = 2.0 * k;
     let period = 2.0 * PI / omega;
     let motion = wing(ar, chordwise, 16, 0.0);
-    let motion = if plunge { motion.with_plunge(0.02, omega) } else { motion.with_pitch(0.02, omega) }.unwrap();
-    let options = UvlmOptions::new(1.0).with_step(period / per_period as f64);
+    let motion =
+        if plunge { motion.with_plunge(amplitude, omega) } else { motion.with_pitch(amplitude, omega) }.unwrap();
+    let options = UvlmOptions::new(1.0).with_step(period / per_period as f64).with_wake_tree(0.05);
     let mut w = UnsteadyLattice::new(motion, reference(ar), options).unwrap();
     let history = w.run_for(3.0 * period).unwrap();
     let times: Vec<f64> = history.iter().map(|h| h.time).collect();
     let motion = w.motion();
     let input: Vec<f64> = times.iter().map(|&t| if plunge { motion.plunge(t).0 } else { motion.pitch(t).0 }).collect();
-    harmonic(&lift(&history), &times, omega, per_period) / harmonic(&input, &times, omega, per_period)
+    let lift = harmonic(&lift(&history), &times, omega, per_period) / harmonic(&input, &times, omega, per_period);
+    let n = history.len();
+    let thrust = -history[n - per_period..].iter().map(|h| h.loads.coefficients.drag).sum::<f64>() / per_period as f64;
+    (lift, thrust)
+}
+
+fn harmonic_lift(ar: f64, k: f64, plunge: bool, chordwise: usize, per_period: usize) -> Complex<f64> {
+    oscillating(ar, k, plunge, chordwise, per_period, 0.02).0
+}
+
+/// Steps a period for a step of about a panel's crossing (the wake's rows as long as the panels).
+fn panel_steps(k: f64, chordwise: usize) -> usize {
+    (PI * chordwise as f64 / k).round() as usize
 }
 
 #[test]
 fn harmonic_lift_phase_approaches_theodorsen_as_the_aspect_ratio_grows() {
     // Theodorsen's lift of the pitching (about the quarter chord) and plunging flat plate at
-    // k = 0.1 and 0.5: the lattice's phase comes closer to it at every step from AR 5 to 20 to 50.
-    // What remains at AR 50 is the lattice's chordwise discretisation (next test).
+    // k = 0.1 and 0.5: the lattice's phase comes closer to it at every step from AR 5 to 20 to 50
+    // (measured with 4 chordwise panels and 32 steps a period: 8.1°, 2.8°, 1.4° at k = 0.1 and
+    // 8.1°, 3.7°, 2.8° at 0.5, for pitch and plunge alike).
     for plunge in [false, true] {
         for k in [0.1, 0.5] {
             let theory = if plunge { theodorsen_lift(k, 0.0, 1.0, 0.25) } else { theodorsen_lift(k, 1.0, 0.0, 0.25) };
             let phase_error = |ar| (harmonic_lift(ar, k, plunge, 4, 32) / theory).arg().abs();
             let (e5, e20, e50) = (phase_error(5.0), phase_error(20.0), phase_error(50.0));
-            // Regression bound on AR 50's phase error (recorded: 2.9°, 4.9° for pitch, 2.9°, 4.8°
-            // for plunge at k = 0.1, 0.5; 10.7° and 12.6° before the newest shed row moved a
-            // quarter step).
-            let bound = if k < 0.3 { 3.5f64 } else { 5.5 }.to_radians();
-            assert!(e50 < bound, "plunge {plunge} k {k}: {e50}");
             assert!(e20 < e5 && e50 < e20, "plunge {plunge} k {k}: {e5} {e20} {e50}");
         }
     }
 }
 
-/// At k = 0.1 and AR 50, with 8 chordwise panels and 64 steps a period (wake rows half a chord
-/// long), pitch and plunge give Theodorsen's lift within 1 % in amplitude and 3° in phase
-/// (measured: −0.26 % and +2.0° for both). With every shed row a whole step downstream the lift
-/// led by 8.5° and was 4 % too large: this would have caught it.
+/// The two-dimensional limit (AR 50), a step of a panel's crossing, 4 chordwise panels at k = 0.1,
+/// 8 at 0.5 and 16 at 1.0: pitch about the quarter chord and plunge give Theodorsen's lift within
+/// 3 % in amplitude and 2° in phase (measured: −1.1 %, +1.5° at k = 0.1; +1.5 % (pitch) and
+/// +1.8 % (plunge), +1.5° at 0.5; +1.7 % and +2.1 %, +0.7° and +0.5° at 1.0). With the newest
+/// shed vortex a quarter step behind the rings' trailing edge instead of the surface's, the
+/// amplitude at k = 0.5 was 13 % above Theodorsen's with 8 panels and 8 % with 16, falling as the
+/// square root of the panel.
 #[test]
-fn low_frequency_lift_is_theodorsens() {
+fn harmonic_lift_is_theodorsens_in_the_two_dimensional_limit() {
     for plunge in [false, true] {
-        let theory = if plunge { theodorsen_lift(0.1, 0.0, 1.0, 0.25) } else { theodorsen_lift(0.1, 1.0, 0.0, 0.25) };
-        let c = harmonic_lift(50.0, 0.1, plunge, 8, 64) / theory;
-        assert!((c.norm() - 1.0).abs() < 0.01 && c.arg().abs() < 3f64.to_radians(), "plunge {plunge}: {c}");
+        for (k, chordwise) in [(0.1, 4), (0.5, 8), (1.0, 16)] {
+            let theory = if plunge { theodorsen_lift(k, 0.0, 1.0, 0.25) } else { theodorsen_lift(k, 1.0, 0.0, 0.25) };
+            let c = harmonic_lift(50.0, k, plunge, chordwise, panel_steps(k, chordwise)) / theory;
+            assert!(
+                (c.norm() - 1.0).abs() < 0.03 && c.arg().abs() < 2f64.to_radians(),
+                "plunge {plunge}, k {k}: {} %, {}°",
+                100.0 * (c.norm() - 1.0),
+                c.arg().to_degrees()
+            );
+        }
     }
 }
 
 #[test]
-fn harmonic_lift_converges_towards_theodorsen_with_the_chordwise_panels() {
-    // At k = 0.5 the apparent mass is a large share of the lift: the amplitude and phase errors
-    // fall from 4 to 8 to 16 panels on the chord.
-    let theory = theodorsen_lift(0.5, 1.0, 0.0, 0.25);
-    let errors: Vec<(f64, f64)> = [4, 8, 16]
+fn harmonic_lift_converges_to_theodorsen_with_the_chordwise_panels() {
+    // At k = 1 the apparent mass is most of the lift: the amplitude error falls about as the panel
+    // size, 4 to 8 to 16 panels on the chord at AR 50 (measured 10.9 %, 4.1 %, 1.7 %).
+    let theory = theodorsen_lift(1.0, 1.0, 0.0, 0.25);
+    let errors: Vec<f64> = [4, 8, 16]
         .iter()
-        .map(|&n| {
-            let c = harmonic_lift(50.0, 0.5, false, n, 32);
-            ((c.norm() / theory.norm() - 1.0).abs(), (c / theory).arg().abs())
-        })
+        .map(|&n| (harmonic_lift(50.0, 1.0, false, n, panel_steps(1.0, n)).norm() / theory.norm() - 1.0).abs())
         .collect();
-    assert!(errors.windows(2).all(|p| p[1].0 < p[0].0 && p[1].1 < p[0].1), "{errors:?}");
-    // Regression bounds at each resolution (recorded from this code: 19 %, 12.6 %, 8.0 % in
-    // amplitude and 4.9°, 2.2°, 0.4° in phase; 36 %, 32 %, 30 % and 12.6°, 10.5°, 9.5° with the
-    // newest shed row a whole step downstream and the trailing-edge ring's pressure over the
-    // wake; docs/validation.md states the excess).
-    let bounds = [(0.20, 5.5f64.to_radians()), (0.135, 2.6f64.to_radians()), (0.09, 0.8f64.to_radians())];
-    for ((amplitude, phase), (a, p)) in errors.iter().zip(bounds) {
-        assert!(*amplitude < a && *phase < p, "{errors:?} against the bounds {bounds:?}");
+    assert!(errors.windows(2).all(|p| p[1] < 0.7 * p[0]), "{errors:?}");
+}
+
+/// Garrick's mean thrust of a plunging plate (its leading-edge suction) in the two-dimensional
+/// limit (AR 200, a panel's crossing a step, 0.05 chords): within 2 % at k = 0.5 with 8 chordwise
+/// panels and at k = 1.0 with 16 (measured −1.2 % and −1.7 %; −2.7 % at k = 1.0 with 8). The
+/// lattice's suction is the Kutta–Joukowski force on its bound segments in the flow relative to
+/// the moving plate.
+#[test]
+fn a_plunging_plate_gives_garricks_thrust() {
+    for (k, chordwise) in [(0.5, 8), (1.0, 16)] {
+        let (_, thrust) = oscillating(200.0, k, true, chordwise, panel_steps(k, chordwise), 0.05);
+        let theory = garrick_thrust(k, 0.05);
+        assert!((thrust / theory - 1.0).abs() < 0.02, "k {k}: {thrust} against Garrick's {theory}");
+    }
+}
+
+/// Ptera Software 5.1.0's pitching wing (`tests/data/ptera/pitching.py`: AR 5, 8 × 16 rings, 1°
+/// about the quarter chord on 5°, a panel's crossing a step, three periods): the lift's first
+/// harmonic over the third period, its amplitude over the quasi-steady one (each code's own
+/// steady lift slope) within 5 % and its phase within 5° of Ptera's (measured: 0.971 against
+/// 0.964 and 5.0° against 4.4° at k = 0.1; 1.002 against 1.015 and 39.9° against 35.7° at 0.5).
+/// Ptera's rate of circulation is a first-order backward difference, which lags by half a step:
+/// 3.6° at k = 0.5.
+#[test]
+fn a_pitching_wing_follows_ptera() {
+    let (alpha, amplitude) = (5f64.to_radians(), 1f64.to_radians());
+    let ptera_slope = ptera_list("impulsive_ar5.json", "CL").last().unwrap() / alpha;
+    let our_slope = steady_lift(5.0, 8, 16, alpha).total.coefficients.lift / alpha;
+    for (k, file) in [(0.1, "pitching_k0.1.json"), (0.5, "pitching_k0.5.json")] {
+        let ptera = ptera_list(file, "CL");
+        let (dt, period) = (ptera_number(file, "dt"), ptera_number(file, "period"));
+        let per_period = (period / dt).round() as usize;
+        let omega = 2.0 * PI / period;
+        // Ptera's step i at i steps of travel, its pitch sin(ωt).
+        let times: Vec<f64> = (0..ptera.len()).map(|i| i as f64 * dt).collect();
+        let input: Vec<f64> = times.iter().map(|t| amplitude * (omega * t).sin()).collect();
+        let theirs =
+            harmonic(&ptera, &times, omega, per_period) / harmonic(&input, &times, omega, per_period) / ptera_slope;
+
+        let motion = wing(5.0, 8, 16, alpha).with_pitch(amplitude, omega).unwrap();
+        let options = UvlmOptions::new(10.0).with_step(dt).with_wake_tree(0.1);
+        let mut w = UnsteadyLattice::new(motion, reference(5.0), options).unwrap();
+        let history = w.run_for(3.0 * period).unwrap();
+        let times: Vec<f64> = history.iter().map(|h| h.time).collect();
+        let input: Vec<f64> = times.iter().map(|&t| w.motion().pitch(t).0).collect();
+        let ours = harmonic(&lift(&history), &times, omega, per_period)
+            / harmonic(&input, &times, omega, per_period)
+            / our_slope;
+        assert!(
+            (ours.norm() / theirs.norm() - 1.0).abs() < 0.05 && (ours / theirs).arg().abs() < 5f64.to_radians(),
+            "k {k}: {} at {}° against Ptera's {} at {}°",
+            ours.norm(),
+            ours.arg().to_degrees(),
+            theirs.norm(),
+            theirs.arg().to_degrees()
+        );
     }
 }
 
@@ -291,25 +391,41 @@ fn the_mirrored_wake_evaluation_equals_the_direct_one() {
     }
 }
 
+/// The text of a file of Ptera Software's runs (`tests/data/ptera`, one JSON object a file).
+fn ptera_file(file: &str) -> String {
+    std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/ptera").join(file))
+        .unwrap()
+}
+
+/// The number after `"key": ` in a Ptera file.
+fn ptera_number(file: &str, key: &str) -> f64 {
+    let text = ptera_file(file);
+    let rest = &text[text.find(&format!("\"{key}\": ")).unwrap() + key.len() + 4..];
+    rest[..rest.find([',', '}']).unwrap()].trim().parse().unwrap()
+}
+
+/// The list after `"key": ` in a Ptera file.
+fn ptera_list(file: &str, key: &str) -> Vec<f64> {
+    let text = ptera_file(file);
+    let rest = &text[text.find(&format!("\"{key}\": [")).unwrap() + key.len() + 5..];
+    rest[..rest.find(']').unwrap()].split(',').map(|v| v.trim().parse().unwrap()).collect()
+}
+
 /// Ptera Software 5.1.0's lift of the same impulsively started wings (`tests/data/ptera`: AR 5 and
 /// 20, 8 uniform chordwise panels and 16 spanwise, α = 5°, a panel's crossing per step), each
 /// step's as a share of its last, Ptera's step `i` taken at `i` steps of travel as its own
-/// convention has it: within 0.03 from two chords of travel on (measured: 0.018, 0.004, 0.000 on
-/// AR 5 and 0.024, 0.008, 0.002 on AR 20 at 2, 5 and 10 chords). After one chord the lattice's
-/// lift is 0.04 ahead of Ptera's (0.882 against 0.843, 0.779 against 0.737); Ptera's wake takes
-/// its strengths a step late (an explicit Kutta condition), this lattice's in the same solve.
+/// convention has it: within 0.03 at 1, 2, 5 and 10 chords of travel (measured: 0.004, 0.002,
+/// 0.000, 0.000 on AR 5 and 0.004, 0.002, 0.000, 0.000 on AR 20). With the newest shed vortex a
+/// quarter step behind the rings' trailing edge, the lattice's lift was 0.04 ahead after a chord.
 #[test]
-fn an_impulsive_start_follows_ptera_from_two_chords_on() {
-    let folder = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/ptera");
+fn an_impulsive_start_follows_ptera() {
     for (ar, file) in [(5.0, "impulsive_ar5.json"), (20.0, "impulsive_ar20.json")] {
-        let text = std::fs::read_to_string(folder.join(file)).unwrap();
-        let list = &text[text.find("\"CL\": [").unwrap() + 7..];
-        let ptera: Vec<f64> = list[..list.find(']').unwrap()].split(',').map(|v| v.trim().parse().unwrap()).collect();
+        let ptera = ptera_list(file, "CL");
         let options = UvlmOptions::new(10.0).with_step(0.0125);
         let mut w = UnsteadyLattice::new(wing(ar, 8, 16, 5f64.to_radians()), reference(ar), options).unwrap();
         let ours = lift(&w.run_for(2.0).unwrap());
         assert_eq!(ours.len(), ptera.len());
-        for chords in [2usize, 5, 10] {
+        for chords in [1usize, 2, 5, 10] {
             // Ours: step k ends at (k + 1) steps of travel; Ptera's step i at i.
             let (k, i) = (8 * chords - 1, 8 * chords);
             let (a, b) = (ours[k] / ours[ours.len() - 1], ptera[i] / ptera[ptera.len() - 1]);

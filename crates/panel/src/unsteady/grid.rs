@@ -95,6 +95,8 @@ pub(crate) struct Rings {
     pub normals: Vec<Vector3<f64>>,
     /// Areas of the panels.
     pub areas: Vec<f64>,
+    /// The grid's own trailing edge (a quarter of the last panel ahead of the rings').
+    pub edge: Vec<Vector3<f64>>,
 }
 
 impl Rings {
@@ -131,6 +133,7 @@ impl Rings {
             control_velocities,
             normals,
             areas,
+            edge: grid.points[nc * (ns + 1)..].to_vec(),
         })
     }
 

@@ -8,8 +8,9 @@
 //! steady lattice exactly. At each step $\Delta t$:
 //!
 //! 1. the wake's vertices move with the freestream ([`WakeModel::Prescribed`]) or with the local
-//!    velocity ([`WakeModel::Free`]), the row shed last step by a quarter of the step
-//!    ([`SHED_FRACTION`]); a new row of wake rings joins the trailing edge to that row;
+//!    velocity ([`WakeModel::Free`]), the row shed last step to a quarter of the step's travel
+//!    behind the trailing edge ([`SHED_FRACTION`]); a new row of wake rings joins the rings'
+//!    trailing edge to that row;
 //! 2. the rings' strengths satisfy no flow through the surface at the control points,
 //!    $(\mathbf V_\infty + \mathbf v - \mathbf V_\text{surface})\cdot\mathbf n = 0$, with the newest wake
 //!    row carrying its trailing-edge ring's strength (the Kutta condition, implicit in the step);
@@ -17,7 +18,8 @@
 //! 3. the force is the Kutta–Joukowski force on every bound segment in the flow relative to the
 //!    moving surface, $\rho\\,\Gamma\\,(\mathbf V_\infty + \mathbf v - \mathbf V_\text{surface}) \times \mathbf l$, plus the
 //!    unsteady pressure jump $\rho\\,\partial\Gamma/\partial t$ over the surface each ring covers along
-//!    its normal (the trailing-edge ring's first three quarters: its last lies over the wake).
+//!    its normal (the trailing-edge ring's first three quarters: its last lies over the wake), the
+//!    rate by second-order backward differences from the third step on (first-order before).
 //!
 //! ```
 //! use morph_panel::unsteady::{RigidMotion, SurfaceGrid, UnsteadyLattice, UvlmOptions};
@@ -62,11 +64,14 @@ use sheet::{ring_velocity, Sheet};
 use std::collections::VecDeque;
 use tree::SegmentTree;
 
-/// The share of its first step the newest wake row moves: Katz & Plotkin (§13.8, and the
-/// two-dimensional lumped-vortex method of §13.7) put the latest shed vortex 0.2–0.3 of
-/// $V_\infty\Delta t$ behind the trailing edge. Convecting it a whole step put every shed vortex a
-/// step too far downstream, so the wake lagged the lift too little: 10° of phase lead against
-/// Theodorsen at AR 50, k = 0.1, a chord-long step, and the lift's rise after a start too fast.
+/// Where the vorticity shed over the last step sits: this share of the step's travel behind the
+/// surface's trailing edge (Katz & Plotkin, §13.7–13.8: 0.2–0.3 of $V_\infty\Delta t$ for the
+/// latest shed vortex). It is the lumped-vortex rule carried into the wake: each step's shed
+/// sheet, $V_\infty\Delta t$ long, is a vortex at its quarter point, as each panel's bound sheet is
+/// a vortex at the panel's quarter chord. Measured from the rings' trailing edge instead (a
+/// quarter of the last panel further aft), the wake sat too close to its own shedding by that
+/// quarter panel, and the lift at k = 0.5 was 13 % above Theodorsen's with 8 chordwise panels at
+/// AR 50, against 1.5 % now; with a whole step, the lift led by 8.5° at k = 0.1.
 pub const SHED_FRACTION: f64 = 0.25;
 
 /// How the wake moves once shed.
@@ -288,6 +293,9 @@ pub struct UnsteadyLattice<M: Motion> {
     rings: Vec<Rings>,
     offsets: Vec<usize>,
     gamma: Vec<f64>,
+    /// The strengths a step before `gamma`'s previous ones, and how many steps have been solved.
+    earlier: Vec<f64>,
+    solves: usize,
     wakes: Vec<Wake>,
     lu: Option<std::sync::Arc<DenseLu>>,
     /// For a rigid motion, the newest wake rings' columns of the factorised matrix.
@@ -366,6 +374,8 @@ impl<M: Motion> UnsteadyLattice<M> {
             rings,
             offsets,
             gamma: vec![0.0; unknowns],
+            earlier: Vec::new(),
+            solves: 0,
             wakes,
             lu: None,
             shed: None,
@@ -437,13 +447,13 @@ impl<M: Motion> UnsteadyLattice<M> {
             }
         };
         let mut k = 0;
-        for wake in &mut self.wakes {
+        for (wake, rings) in self.wakes.iter_mut().zip(&self.rings) {
             for (r, row) in wake.rows.iter_mut().enumerate() {
-                // The row shed last step moves a share of the step: the vorticity shed over a step
-                // then sits where its own shedding put it rather than a whole step downstream.
-                let share = if r == 0 { SHED_FRACTION } else { 1.0 };
-                for v in row.iter_mut() {
-                    *v += share * dt * (freestream + induced.as_ref().map_or(Vector3::zeros(), |u| u[k]));
+                for (j, v) in row.iter_mut().enumerate() {
+                    let flow = freestream + induced.as_ref().map_or(Vector3::zeros(), |u| u[k]);
+                    // The row shed last step goes to the quarter point of the step's travel behind
+                    // the trailing edge it left; older rows move with the flow.
+                    *v = if r == 0 { rings.edge[j] + SHED_FRACTION * dt * flow } else { *v + dt * flow };
                     k += 1;
                 }
             }
@@ -525,7 +535,11 @@ impl<M: Motion> UnsteadyLattice<M> {
         }
 
         // 4. Loads.
-        let loads = self.loads(&previous, &force_points, wake_at_force, core2);
+        // Two earlier solves give the second-order rate; the strengths before the start are not one.
+        let earlier = (self.solves >= 2).then_some(self.earlier.as_slice());
+        let loads = self.loads(&previous, earlier, &force_points, wake_at_force, core2);
+        self.earlier = previous;
+        self.solves += 1;
         if !(loads.loads.force.iter().chain(loads.loads.moment.iter()).all(|v| v.is_finite())) {
             return Err(PanelError::NonFinite("the unsteady loads"));
         }
@@ -796,11 +810,13 @@ impl<M: Motion> UnsteadyLattice<M> {
         Ok(())
     }
 
-    /// The loads at the end of a step; `wake_at_force` is the older wake's velocity at the force
-    /// points when it was evaluated directly (otherwise the stored influences give it).
+    /// The loads at the end of a step from the strengths of the two steps before (`earlier` when
+    /// both were solved); `wake_at_force` is the older wake's velocity at the force points when it
+    /// was evaluated directly (otherwise the stored influences give it).
     fn loads(
         &self,
         previous: &[f64],
+        earlier: Option<&[f64]>,
         force_points: &[Vector3<f64>],
         wake_at_force: Option<Vec<Vector3<f64>>>,
         core2: f64,
@@ -859,7 +875,11 @@ impl<M: Motion> UnsteadyLattice<M> {
                 0.5 * (rings.corners[row] + rings.corners[row + 1])
             };
             for i in 0..rings.len() {
-                let rate = (self.gamma[offset + i] - previous[offset + i]) / self.step;
+                let (now, before) = (self.gamma[offset + i], previous[offset + i]);
+                let rate = match earlier {
+                    Some(earlier) => (3.0 * now - 4.0 * before + earlier[offset + i]) / (2.0 * self.step),
+                    None => (now - before) / self.step,
+                };
                 // A ring's jump acts over the surface it covers, centred at its control point; the
                 // trailing-edge ring reaches a quarter panel past the edge, over the wake, which
                 // carries no load: only its first three quarters count, centred at 3/8.

@@ -1,5 +1,6 @@
 //! Two-dimensional unsteady thin-aerofoil theory, the limit the unsteady lattice approaches as
-//! the aspect ratio grows: Wagner's indicial lift and Theodorsen's harmonic lift.
+//! the aspect ratio grows: Wagner's indicial lift, Theodorsen's harmonic lift and Garrick's thrust
+//! of a plunging plate.
 
 use nalgebra::Complex;
 use std::f64::consts::PI;
@@ -36,6 +37,15 @@ pub fn theodorsen_lift(k: f64, theta0: f64, h0: f64, pivot: f64) -> Complex<f64>
     let apparent = PI * (d * d * h + d * theta - a * d * d * theta);
     let circulatory = 2.0 * PI * theodorsen(k) * (d * h + theta + (0.5 - a) * d * theta);
     apparent + circulatory
+}
+
+/// Garrick's mean thrust coefficient (on the chord) of a flat plate plunging harmonically by
+/// `h0` chords at reduced frequency `k` (I. E. Garrick, NACA Report 567, 1936): its leading-edge
+/// suction, $4\pi k^2 h_0^2 \left(F^2 + G^2\right)$ with $C(k) = F + iG$. The quasi-steady suction
+/// $2\pi\alpha^2$ of the plunge's induced angle $\alpha = \dot h/V$, averaged over a period and
+/// reduced by the wake's $|C(k)|^2$.
+pub fn garrick_thrust(k: f64, h0: f64) -> f64 {
+    4.0 * PI * k * k * h0 * h0 * theodorsen(k).norm_sqr()
 }
 
 /// $J_n(x)$ by the trapezoidal rule over a full period of Bessel's integral (exponentially accurate).
@@ -88,6 +98,19 @@ mod tests {
         // The limits: quasi-steady at k → 0, one half at k → ∞.
         assert!((theodorsen(1e-3).re - 1.0).abs() < 0.01);
         assert!((theodorsen(50.0).re - 0.5).abs() < 0.01);
+    }
+
+    #[test]
+    fn garrick_thrust_is_the_mean_quasi_steady_suction_at_low_frequency() {
+        // As k → 0, C → 1: the mean of 2π(2k h0 sin ωt)² is 4π k² h0².
+        let (k, h0) = (1e-4, 0.1);
+        approx::assert_relative_eq!(garrick_thrust(k, h0), 4.0 * PI * k * k * h0 * h0, max_relative = 1e-3);
+        // At k = 0.5, F = 0.5979 and G = −0.1507 (Theodorsen's table).
+        approx::assert_relative_eq!(
+            garrick_thrust(0.5, 1.0),
+            PI * (0.5979f64.powi(2) + 0.1507f64.powi(2)),
+            max_relative = 1e-3
+        );
     }
 
     #[test]
