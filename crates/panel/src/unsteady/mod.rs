@@ -293,7 +293,8 @@ pub struct UnsteadyLattice<M: Motion> {
     rings: Vec<Rings>,
     offsets: Vec<usize>,
     gamma: Vec<f64>,
-    /// The strengths a step before `gamma`'s previous ones, and how many steps have been solved.
+    /// The strengths two steps back (the second-order rate's third point), and how many steps have
+    /// been solved.
     earlier: Vec<f64>,
     solves: usize,
     wakes: Vec<Wake>,
