@@ -1,34 +1,17 @@
-import sys, time, json
-import numpy as np
+"""Ptera Software's lift of the impulsively started flat rectangular wing (README.md)."""
+import sys, json
 import pterasoftware as ps
+from wing import wing_and_plane, solve
 
 def run(span, chord=1.0, nc=8, ns=8, speed=10.0, alpha=5.0, chords=20):
-    af = ps.geometry.airfoil.Airfoil(name="naca0012")
-    root = ps.geometry.wing_cross_section.WingCrossSection(airfoil=af, num_spanwise_panels=ns, chord=chord,
-        Lp_Wcsp_Lpp=(0.0, 0.0, 0.0), spanwise_spacing="uniform", control_surface_symmetry_type="symmetric")
-    tip = ps.geometry.wing_cross_section.WingCrossSection(airfoil=af, num_spanwise_panels=None, chord=chord,
-        Lp_Wcsp_Lpp=(0.0, span / 2, 0.0), control_surface_symmetry_type="symmetric")
-    wing = ps.geometry.wing.Wing(wing_cross_sections=[root, tip], symmetric=True, symmetryNormal_G=(0.0, 1.0, 0.0),
-        symmetryPoint_G_Cg=(0.0, 0.0, 0.0), num_chordwise_panels=nc, chordwise_spacing="uniform")
-    plane = ps.geometry.airplane.Airplane(wings=[wing], s_ref=span * chord, c_ref=chord, b_ref=span)
+    wing, plane = wing_and_plane(span, chord, nc, ns)
     op = ps.operating_point.OperatingPoint(vCg__E=speed, alpha=alpha)
-    wcs = [ps.movements.wing_cross_section_movement.WingCrossSectionMovement(base_wing_cross_section=c) for c in wing.wing_cross_sections]
+    wcs = [ps.movements.wing_cross_section_movement.WingCrossSectionMovement(base_wing_cross_section=c)
+           for c in wing.wing_cross_sections]
     wm = ps.movements.wing_movement.WingMovement(base_wing=wing, wing_cross_section_movements=wcs)
-    am = ps.movements.airplane_movement.AirplaneMovement(base_airplane=plane, wing_movements=[wm])
-    om = ps.movements.operating_point_movement.OperatingPointMovement(base_operating_point=op)
     dt = chord / (speed * nc)
     steps = int(round(chords * chord / (speed * dt)))
-    mv = ps.movements.movement.Movement(airplane_movements=[am], operating_point_movement=om, delta_time=dt, num_steps=steps)
-    problem = ps.problems.UnsteadyProblem(movement=mv, only_final_results=False)
-    solver = ps.unsteady_ring_vortex_lattice_method.UnsteadyRingVortexLatticeMethodSolver(unsteady_problem=problem)
-    t0 = time.time()
-    solver.run(prescribed_wake=True)
-    wall = time.time() - t0
-    cl = []
-    for sp in problem.steady_problems:
-        a = sp.airplanes[0]
-        c = a.forceCoefficients_W
-        cl.append(float(-c[2]) if c is not None else float('nan'))
+    cl, wall = solve(plane, wm, op, dt, steps)
     return cl, dt, wall
 
 if __name__ == "__main__":
