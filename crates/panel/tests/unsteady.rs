@@ -306,11 +306,12 @@ fn a_plunging_plate_gives_garricks_thrust() {
 #[test]
 fn a_pitching_wing_follows_ptera() {
     let (alpha, amplitude) = (5f64.to_radians(), 1f64.to_radians());
-    let ptera_slope = ptera_list("impulsive_ar5.json", "CL").last().unwrap() / alpha;
+    let ptera_slope = ptera_lift(&ptera_run("impulsive_ar5.json")).last().unwrap() / alpha;
     let our_slope = steady_lift(5.0, 8, 16, alpha).total.coefficients.lift / alpha;
     for (k, file) in [(0.1, "pitching_k0.1.json"), (0.5, "pitching_k0.5.json")] {
-        let ptera = ptera_list(file, "CL");
-        let (dt, period) = (ptera_number(file, "dt"), ptera_number(file, "period"));
+        let run = ptera_run(file);
+        let (dt, period) = (run["dt"].as_f64().unwrap(), run["period"].as_f64().unwrap());
+        let ptera = ptera_lift(&run);
         let per_period = (period / dt).round() as usize;
         let omega = 2.0 * PI / period;
         // Ptera's step i at i steps of travel, its pitch sin(ωt).
@@ -391,24 +392,15 @@ fn the_mirrored_wake_evaluation_equals_the_direct_one() {
     }
 }
 
-/// The text of a file of Ptera Software's runs (`tests/data/ptera`, one JSON object a file).
-fn ptera_file(file: &str) -> String {
-    std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/ptera").join(file))
-        .unwrap()
+/// A file of Ptera Software's runs (`tests/data/ptera`, one JSON object a file).
+fn ptera_run(file: &str) -> serde_json::Value {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/ptera").join(file);
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
-/// The number after `"key": ` in a Ptera file.
-fn ptera_number(file: &str, key: &str) -> f64 {
-    let text = ptera_file(file);
-    let rest = &text[text.find(&format!("\"{key}\": ")).unwrap() + key.len() + 4..];
-    rest[..rest.find([',', '}']).unwrap()].trim().parse().unwrap()
-}
-
-/// The list after `"key": ` in a Ptera file.
-fn ptera_list(file: &str, key: &str) -> Vec<f64> {
-    let text = ptera_file(file);
-    let rest = &text[text.find(&format!("\"{key}\": [")).unwrap() + key.len() + 5..];
-    rest[..rest.find(']').unwrap()].split(',').map(|v| v.trim().parse().unwrap()).collect()
+/// A run's lift coefficient, step by step.
+fn ptera_lift(run: &serde_json::Value) -> Vec<f64> {
+    run["CL"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect()
 }
 
 /// Ptera Software 5.1.0's lift of the same impulsively started wings (`tests/data/ptera`: AR 5 and
@@ -420,7 +412,7 @@ fn ptera_list(file: &str, key: &str) -> Vec<f64> {
 #[test]
 fn an_impulsive_start_follows_ptera() {
     for (ar, file) in [(5.0, "impulsive_ar5.json"), (20.0, "impulsive_ar20.json")] {
-        let ptera = ptera_list(file, "CL");
+        let ptera = ptera_lift(&ptera_run(file));
         let options = UvlmOptions::new(10.0).with_step(0.0125);
         let mut w = UnsteadyLattice::new(wing(ar, 8, 16, 5f64.to_radians()), reference(ar), options).unwrap();
         let ours = lift(&w.run_for(2.0).unwrap());
