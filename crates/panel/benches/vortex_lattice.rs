@@ -143,8 +143,22 @@ fn in_the_loop(c: &mut Criterion) {
     let scenario = Scenario { start: 0.5, duration: 1.0, step: 0.01, record_every: 10 };
     let law = move |_: f64, _: &State| Ok(controls);
     let names = file.parameter_names();
+    // A closed loop's elevator moves at every evaluation: each is solved with the held basis and
+    // the deflection's change.
+    let pitch_hold = move |_: f64, x: &State| {
+        Ok(Controls { elevator: controls.elevator - 0.5 * (x[7] - alpha) - 0.1 * x[4], ..controls })
+    };
+    group.bench_function("50_hz_solve_elevator_moving", |b| {
+        b.iter(|| {
+            let aero = LatticeInTheLoop::new(&file, morphing, LoopOptions::default()).unwrap();
+            let aircraft = definition::aircraft(&file, morphing, aero).unwrap();
+            fly(&aircraft, &x0, &pitch_hold, &scenario, &names).unwrap()
+        })
+    });
     for (name, options) in [
         ("50_hz_solve", LoopOptions::default()),
+        ("50_hz_solve_none_ahead", LoopOptions::default().with_ahead(0)),
+        ("50_hz_solve_three_ahead", LoopOptions::default().with_ahead(3)),
         ("50_hz_linearised", LoopOptions::default().with_between(Between::Linearised)),
         ("50_hz_hold", LoopOptions::default().with_between(Between::Hold)),
         ("every_evaluation", LoopOptions::default().with_refresh(Refresh::EveryEvaluation)),

@@ -17,6 +17,7 @@ pub(crate) struct Wide {
 
 impl Wide {
     /// Up to eight points; missing lanes repeat the last point (their results are ignored).
+    #[inline(always)]
     pub fn gather(points: &[Vector3<f64>]) -> Self {
         let mut w = Self::default();
         for i in 0..LANES {
@@ -27,10 +28,12 @@ impl Wide {
     }
 
     /// Lane `i` as a vector.
+    #[inline(always)]
     pub fn lane(&self, i: usize) -> Vector3<f64> {
         Vector3::new(self.x[i], self.y[i], self.z[i])
     }
 
+    #[inline(always)]
     fn add_scaled(&mut self, other: &Self, k: f64) {
         for i in 0..LANES {
             self.x[i] += k * other.x[i];
@@ -48,6 +51,7 @@ pub(crate) struct End {
 }
 
 impl End {
+    #[inline(always)]
     fn new(targets: &Wide, a: &Vector3<f64>) -> Self {
         let mut e = Self::default();
         for i in 0..LANES {
@@ -155,38 +159,55 @@ pub(crate) fn strip(
     scratch: &mut Scratch,
     tolerance: Option<f64>,
 ) -> Option<(usize, usize)> {
+    // The same code compiled for the widest vectors the processor has (pulp's runtime dispatch:
+    // AVX2 or AVX-512 instead of the baseline's SSE2). Rust does not contract multiplies and adds
+    // into fused ones, so every lane's arithmetic, and every result, is the same to the bit.
+    pulp::Arch::new().dispatch(StripOp { shape, targets, core2, soft, scratch, tolerance })
+}
+
+/// [`strip`]'s arguments as pulp's operation: its body inlined into each compilation.
+struct StripOp<'a, 's> {
+    shape: StripShape<'a>,
+    targets: &'a Wide,
+    core2: &'a Cores,
+    soft: bool,
+    scratch: &'s mut Scratch,
+    tolerance: Option<f64>,
+}
+
+impl pulp::WithSimd for StripOp<'_, '_> {
+    type Output = Option<(usize, usize)>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
+        strip_lanes(self.shape, self.targets, self.core2, self.soft, self.scratch, self.tolerance)
+    }
+}
+
+/// [`strip`]'s body, inlined into each of its compilations.
+#[inline(always)]
+fn strip_lanes(
+    shape: StripShape<'_>,
+    targets: &Wide,
+    core2: &Cores,
+    soft: bool,
+    scratch: &mut Scratch,
+    tolerance: Option<f64>,
+) -> Option<(usize, usize)> {
+    // No closures here: a closure is compiled on its own, without the dispatch's features.
     let StripShape { left, right, wake, straight } = shape;
     let Scratch { ends, out } = scratch;
     let n = left.len() - 1;
     ends.clear();
     let rows = if straight && wake { n } else { n + 1 };
-    ends.extend(left[..rows].iter().zip(&right[..rows]).map(|(l, r)| [End::new(targets, l), End::new(targets, r)]));
+    for k in 0..rows {
+        ends.push([End::new(targets, &left[k]), End::new(targets, &right[k])]);
+    }
     out.clear();
     out.resize(n, Wide::default());
-    let mut flags = [false; LANES];
     let mut hit = None;
-    let mut bound = |v: &mut Wide, k: usize, l0: &End, r0: &End| match tolerance {
-        Some(t) => {
-            add_segment(v, l0, r0, core2, soft, Some((t * t, &mut flags)));
-            if let Some(lane) = flags.iter().position(|&f| f) {
-                hit = hit.or(Some((k, lane)));
-                flags = [false; LANES];
-            }
-        }
-        None => add_segment(v, l0, r0, core2, soft, None),
-    };
     if straight && wake {
-        // 1/(4π(ρ² + δ²)) of each edge line, with ρ the distance from it in the y–z plane.
-        let edge = |p: &Vector3<f64>| -> [[f64; LANES]; 3] {
-            let (mut dy, mut dz, mut w) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
-            for i in 0..LANES {
-                (dy[i], dz[i]) = (targets.y[i] - p.y, targets.z[i] - p.z);
-                let d = dy[i] * dy[i] + dz[i] * dz[i] + core2[i];
-                w[i] = if d > 0.0 { FOUR_PI_INV / d } else { 0.0 };
-            }
-            [dy, dz, w]
-        };
-        let (el, er) = (edge(&left[0]), edge(&right[0]));
+        let (el, er) = (edge_line(targets, &left[0], core2), edge_line(targets, &right[0], core2));
         for k in 0..n {
             let [l0, r0] = &ends[k];
             let mut v = Wide::default();
@@ -196,7 +217,7 @@ pub(crate) fn strip(
                 v.y[i] = -kl * el[1][i] - kr * er[1][i];
                 v.z[i] = kl * el[0][i] + kr * er[0][i];
             }
-            bound(&mut v, k, l0, r0);
+            add_bound(&mut v, l0, r0, core2, soft, tolerance, k, &mut hit);
             out[k] = v;
         }
         return hit;
@@ -214,10 +235,106 @@ pub(crate) fn strip(
         add_segment(&mut trailing, r0, r1, core2, false, None);
         add_segment(&mut trailing, l1, l0, core2, false, None);
         let mut v = trailing;
-        bound(&mut v, k, l0, r0);
+        add_bound(&mut v, l0, r0, core2, soft, tolerance, k, &mut hit);
         out[k] = v;
     }
     hit
+}
+
+/// `v +=` row `k`'s bound segment; with `tolerance`, records in `hit` the first (row, lane) whose
+/// target lies on it.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)] // The kernel's state, passed rather than captured (see above).
+fn add_bound(
+    v: &mut Wide,
+    l0: &End,
+    r0: &End,
+    core2: &Cores,
+    soft: bool,
+    tolerance: Option<f64>,
+    k: usize,
+    hit: &mut Option<(usize, usize)>,
+) {
+    let Some(t) = tolerance else {
+        add_segment(v, l0, r0, core2, soft, None);
+        return;
+    };
+    let mut flags = [false; LANES];
+    add_segment(v, l0, r0, core2, soft, Some((t * t, &mut flags)));
+    if hit.is_none() {
+        for (lane, &on) in flags.iter().enumerate() {
+            if on {
+                *hit = Some((k, lane));
+                break;
+            }
+        }
+    }
+}
+
+/// $1/(4\pi(\rho^2 + \delta^2))$ of a straight strip's edge line through `p` along x, with $\rho$
+/// each target's distance from it in the y–z plane: (Δy, Δz, the factor) per lane.
+#[inline(always)]
+fn edge_line(targets: &Wide, p: &Vector3<f64>, core2: &Cores) -> [[f64; LANES]; 3] {
+    let (mut dy, mut dz, mut w) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+    for i in 0..LANES {
+        (dy[i], dz[i]) = (targets.y[i] - p.y, targets.z[i] - p.z);
+        let d = dy[i] * dy[i] + dz[i] * dz[i] + core2[i];
+        w[i] = if d > 0.0 { FOUR_PI_INV / d } else { 0.0 };
+    }
+    [dy, dz, w]
+}
+
+/// Products of a stored table and strengths: `out[a * w + c]` $= \sum_i$ `table[a * n + i] · strengths[c][i]`
+/// for each of the table's columns `a` (n values each, contiguous) and each of the `w` strength
+/// columns, two strength columns a pass so that each table column is read once a pair.
+pub(crate) fn table_products(table: &[f64], n: usize, strengths: &[Vec<f64>], out: &mut [f64]) {
+    pulp::Arch::new().dispatch(TableProducts { table, n, strengths, out })
+}
+
+/// [`table_products`]'s arguments as pulp's operation.
+struct TableProducts<'a> {
+    table: &'a [f64],
+    n: usize,
+    strengths: &'a [Vec<f64>],
+    out: &'a mut [f64],
+}
+
+impl pulp::WithSimd for TableProducts<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) {
+        let Self { table, n, strengths, out } = self;
+        let w = strengths.len();
+        for (a, column) in table.chunks_exact(n).enumerate() {
+            for c in (0..w).step_by(2) {
+                let (s0, s1) = (&strengths[c], &strengths[(c + 1).min(w - 1)]);
+                // Lane-wise partial sums (a vector's worth each) that the compiler keeps in registers.
+                let (mut p0, mut p1) = ([0.0; LANES], [0.0; LANES]);
+                let (t, a0, a1) = (column.chunks_exact(LANES), s0.chunks_exact(LANES), s1.chunks_exact(LANES));
+                let tail = (t.remainder(), a0.remainder(), a1.remainder());
+                for ((t, a0), a1) in t.zip(a0).zip(a1) {
+                    for k in 0..LANES {
+                        p0[k] += t[k] * a0[k];
+                        p1[k] += t[k] * a1[k];
+                    }
+                }
+                for ((t, a0), a1) in tail.0.iter().zip(tail.1).zip(tail.2) {
+                    p0[0] += t * a0;
+                    p1[0] += t * a1;
+                }
+                let (mut x0, mut x1) = (0.0, 0.0);
+                for k in 0..LANES {
+                    x0 += p0[k];
+                    x1 += p1[k];
+                }
+                out[a * w + c] = x0;
+                if c + 1 < w {
+                    out[a * w + c + 1] = x1;
+                }
+            }
+        }
+    }
 }
 
 /// `acc += v · k` for accumulating weighted velocities.

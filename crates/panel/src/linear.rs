@@ -43,12 +43,15 @@ pub fn check_memory(unknowns: usize, matrices: f64, limit: u64) -> Result<()> {
     Ok(())
 }
 
-/// The machine's memory in bytes, where the system tells it (`/proc/meminfo` on Linux).
+/// The machine's memory in bytes, where the system tells it (`/proc/meminfo` on Linux), read once.
 fn machine_memory() -> Option<u64> {
-    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let line = text.lines().find(|l| l.starts_with("MemTotal:"))?;
-    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kib * 1024)
+    static MEMORY: OnceLock<Option<u64>> = OnceLock::new();
+    *MEMORY.get_or_init(|| {
+        let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+        let line = text.lines().find(|l| l.starts_with("MemTotal:"))?;
+        let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+        Some(kib * 1024)
+    })
 }
 
 /// The precision a system is factorised in.

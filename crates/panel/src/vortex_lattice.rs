@@ -45,6 +45,9 @@ use morph_geometry::{Lattice, Reference, SlenderBody};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
+mod flow_basis;
+pub use flow_basis::FlowBasis;
+
 /// The core radius of the vortex segments.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
@@ -93,9 +96,9 @@ pub struct VlmOptions {
     /// The most memory the dense matrices may take, bytes (the machine's memory caps it).
     pub memory_limit: u64,
     /// Keep the velocity every horseshoe induces at every force point (three more n × n matrices,
-    /// half that on a symmetric lattice), so that each solve's forces take a matrix product
-    /// instead of a pass of the Biot–Savart kernel: for a model solved at many flows (in a
-    /// simulation's loop), about five times faster a solve.
+    /// half that on a symmetric lattice), so that each solve's forces are a pass over that table
+    /// instead of the Biot–Savart kernel: for a model solved at many flows (a [`FlowBasis`]
+    /// whose flows' deflections change, a simulation's loop).
     pub store_force_influence: bool,
     /// Freestream Mach number for the Prandtl–Glauert correction (0: incompressible). As AVL
     /// applies it: every influence is evaluated with body-x lengths stretched by $1/\beta$,
@@ -281,18 +284,18 @@ impl Horseshoes {
                 Ok((s.first, rows, block))
             })
             .collect();
-        let mut matrix = Mat::zeros(m, n);
-        for block in blocks {
-            let (first, rows, values) = block?;
-            for k in 0..rows {
-                matrix
-                    .col_mut(first + k)
-                    .try_as_col_major_mut()
-                    .expect("contiguous column")
-                    .as_slice_mut()
-                    .copy_from_slice(&values[k * m..(k + 1) * m]);
+        // Column i is row i - first of the strip's block (the strips cover the columns in order).
+        let blocks = blocks.into_iter().collect::<Result<Vec<_>>>()?;
+        let mut owner = vec![(0, 0); n];
+        for (b, (first, rows, _)) in blocks.iter().enumerate() {
+            for k in 0..*rows {
+                owner[first + k] = (b, k);
             }
         }
+        let mut matrix = Mat::from_fn(m, n, |a, i| {
+            let (b, k) = owner[i];
+            blocks[b].2[k * m + a]
+        });
         // A strip that sheds no wake trades its trailing-edge tangency for a zero total
         // circulation (AVL's NOWAKE), so that its horseshoes' legs cancel beyond it.
         for (a, &j) in targets.iter().enumerate() {
@@ -349,10 +352,26 @@ impl Horseshoes {
                 *s = p + q;
             }
         }
-        // The two halves factorise side by side: at half size one LU does not fill both cores.
         let (a, b) = rayon::join(|| lu(symmetric), || lu(antisymmetric));
         let (a, b) = (a?, b?);
         Ok(System::Mirror(Box::new(MirrorSystem { symmetric: a, antisymmetric: b, right, image, plane })))
+    }
+}
+
+/// Solves the columns of `rhs` that are not all zero (a symmetric flow's antisymmetric half, and
+/// the reverse, is zero: its solution is zero without a solve).
+fn solve_live_columns(lu: &DenseLu, rhs: &mut Mat<f64>) {
+    let live: Vec<usize> = (0..rhs.ncols()).filter(|&c| (0..rhs.nrows()).any(|i| rhs[(i, c)] != 0.0)).collect();
+    if live.len() == rhs.ncols() {
+        lu.solve_in_place(rhs);
+    } else if !live.is_empty() {
+        let mut compact = Mat::from_fn(rhs.nrows(), live.len(), |i, c| rhs[(i, live[c])]);
+        lu.solve_in_place(&mut compact);
+        for (c, &column) in live.iter().enumerate() {
+            for i in 0..rhs.nrows() {
+                rhs[(i, column)] = compact[(i, c)];
+            }
+        }
     }
 }
 
@@ -384,8 +403,8 @@ pub struct VortexLattice {
     legs_as_avl: bool,
     linear_controls: bool,
     /// The velocity of every horseshoe at each force point of [`VortexLattice::force_targets`]
-    /// (a target's horseshoes after another's), when the options keep it.
-    force_influence: Option<Vec<Vector3<f64>>>,
+    /// by component (a target's n horseshoes after another's), when the options keep it or a flow basis asked for it.
+    force_influence: std::sync::OnceLock<[Vec<f64>; 3]>,
     /// Slender bodies beside the surfaces ([`VortexLattice::with_bodies`]).
     bodies: Option<BodyInfluence>,
 }
@@ -527,7 +546,7 @@ impl VortexLattice {
         let horseshoes = Horseshoes { strips, trefftz_core, stretch };
         let system =
             horseshoes.factorise(&lattice, tolerance(&reference), options.use_symmetry, options.mixed_precision)?;
-        let mut model = Self {
+        let model = Self {
             lattice,
             reference,
             horseshoes,
@@ -535,11 +554,11 @@ impl VortexLattice {
             leg_forces: options.leg_forces,
             legs_as_avl: options.legs_as_avl,
             linear_controls: options.linear_controls,
-            force_influence: None,
+            force_influence: std::sync::OnceLock::new(),
             bodies: None,
         };
         if options.store_force_influence {
-            model.force_influence = Some(model.force_influence());
+            model.keep_force_influence();
         }
         Ok(model)
     }
@@ -642,8 +661,8 @@ impl VortexLattice {
                         rhs[(plane[a - nr], c)]
                     }
                 });
-                symmetric.solve_in_place(&mut s);
-                antisymmetric.solve_in_place(&mut d);
+                solve_live_columns(symmetric, &mut s);
+                solve_live_columns(antisymmetric, &mut d);
                 for c in 0..k {
                     for a in 0..nr {
                         rhs[(right[a], c)] = s[(a, c)] + d[(a, c)];
@@ -761,8 +780,7 @@ impl VortexLattice {
             range.fold((Vector3::zeros(), Vector3::zeros()), |(f, m), i| (f + loads[i][c].0, m + loads[i][c].1))
         };
         // The totals and their derivatives hold the surfaces whose loads count (AVL's NOLOAD).
-        let loaded: Vec<std::ops::Range<usize>> =
-            self.lattice.surfaces.iter().filter(|s| s.load).map(|s| s.panels.clone()).collect();
+        let loaded: Vec<std::ops::Range<usize>> = self.loaded_surfaces().collect();
         let total_of = |c: usize| {
             let surfaces = loaded.iter().fold((Vector3::zeros(), Vector3::zeros()), |(f, m), r| {
                 let (df, dm) = sum(c, r.clone());
@@ -849,14 +867,11 @@ impl VortexLattice {
                 return 0.0;
             }
             let p = &panels[j].control_point;
-            let surface_velocity = motion.map_or(Vector3::zeros(), |m| m.control(j));
-            // A surface that does not see the freestream's angles and rates (AVL's NOALBE) feels
-            // only the induced flow (and its own motion).
             let sees = self.lattice.surfaces[panels[j].surface].freestream_angles;
             // The bodies' velocity acts on every surface, NOALBE or not (as in AVL).
             let body =
                 |column: usize| self.bodies.as_ref().map_or(Vector3::zeros(), |b| b.control[j] * motions[column]);
-            let air = body(0) + if sees { onset.relative(p, surface_velocity) } else { -surface_velocity };
+            let air = body(0) + self.surface_air(onset, j, motion);
             if c == 0 {
                 return -air.dot(&normals[j]);
             }
@@ -878,6 +893,33 @@ impl VortexLattice {
                 }
             }
         })
+    }
+
+    /// The panels of the surfaces whose loads count in the totals (not AVL's NOLOAD).
+    fn loaded_surfaces(&self) -> impl Iterator<Item = std::ops::Range<usize>> + '_ {
+        self.lattice.surfaces.iter().filter(|s| s.load).map(|s| s.panels.clone())
+    }
+
+    /// Whether each panel's loads count in the totals ([`VortexLattice::loaded_surfaces`]).
+    fn loaded_panels(&self) -> Vec<bool> {
+        let mut loaded = vec![false; self.len()];
+        for range in self.loaded_surfaces() {
+            loaded[range].fill(true);
+        }
+        loaded
+    }
+
+    /// The air at control point `j` relative to its surface, without the bodies: the onset flow, less
+    /// the surface's own velocity in a motion. A surface that does not see the freestream's angles
+    /// and rates (AVL's NOALBE) feels only its own motion (and the induced flow).
+    fn surface_air(&self, onset: &Onset, j: usize, motion: Option<&SurfaceMotion>) -> Vector3<f64> {
+        let panel = &self.lattice.panels[j];
+        let surface_velocity = motion.map_or(Vector3::zeros(), |m| m.control(j));
+        if self.lattice.surfaces[panel.surface].freestream_angles {
+            onset.relative(&panel.control_point, surface_velocity)
+        } else {
+            -surface_velocity
+        }
     }
 
     /// Near-field forces and moments of every horseshoe (its bound segment with the total
@@ -995,53 +1037,68 @@ impl VortexLattice {
         let mirror = self.mirror();
         let targets = self.force_targets();
         let stretch = self.horseshoes.stretch;
-        // Each horseshoe's strengths in every column, then (for a mirrored lattice) γ'ᵢ for the
-        // images: the partner's strength, negated for a panel in the plane. Row-major, so the
-        // accumulation below reads them contiguously.
-        let width = if mirror.is_some() { 2 * k } else { k };
-        let mut weights = vec![0.0; n * width];
-        for i in 0..n {
-            for c in 0..k {
-                weights[i * width + c] = gamma[(i, c)];
-                if let Some(m) = mirror {
-                    weights[i * width + k + c] = if m.image[i] == i { -gamma[(i, c)] } else { gamma[(m.image[i], c)] };
-                }
-            }
-        }
+        // The strengths to sum: every column, then (for a mirrored lattice) γ'ᵢ for the images,
+        // the partner's strength, negated for a panel in the plane. A symmetric column's images
+        // are its own strengths and an antisymmetric one's their negatives, exactly: their sums
+        // are the column's own, and are not evaluated again.
+        let mut columns: Vec<Vec<f64>> = (0..k).map(|c| (0..n).map(|i| gamma[(i, c)]).collect()).collect();
+        let images: Vec<Image> = mirror.map_or_else(Vec::new, |m| {
+            (0..k)
+                .map(|c| {
+                    let image: Vec<f64> =
+                        (0..n).map(|i| if m.image[i] == i { -gamma[(i, c)] } else { gamma[(m.image[i], c)] }).collect();
+                    if image == columns[c] {
+                        Image::Same(c)
+                    } else if image
+                        .iter()
+                        .zip(&columns[c])
+                        .all(|(a, b)| a.to_bits() == (-b).to_bits() || *a == 0.0 && *b == 0.0)
+                    {
+                        Image::Negated(c)
+                    } else {
+                        columns.push(image);
+                        Image::Own(columns.len() - 1)
+                    }
+                })
+                .collect()
+        });
+        let width = columns.len();
+        // A target's sums of every column, then the images' (reflected, for the image target).
         let reflect = |v: Vector3<f64>| Vector3::new(v.x, -v.y, v.z);
-        let image_of = |j: usize, sums: &[Vector3<f64>]| {
-            mirror.filter(|m| m.image[j] != j).map(|_| sums.iter().map(|v| reflect(*v)).collect())
+        let split = |j: usize, sums: Velocities| -> (usize, Velocities, Option<Velocities>) {
+            let image = mirror.filter(|m| m.image[j] != j).map(|_| {
+                images
+                    .iter()
+                    .map(|source| match *source {
+                        Image::Same(c) => reflect(sums[c]),
+                        Image::Negated(c) => -reflect(sums[c]),
+                        Image::Own(c) => reflect(sums[c]),
+                    })
+                    .collect()
+            });
+            let mut direct = sums;
+            direct.truncate(k);
+            (j, direct, image)
         };
-        if let Some(stored) = &self.force_influence {
-            // The sums are the stored influence times the strengths, two columns at a time in
-            // one pass over a target's row (the row is read once per pair, the sums stay in
-            // registers).
-            let strengths: Vec<Vec<f64>> =
-                (0..width).map(|c| (0..n).map(|i| weights[i * width + c]).collect()).collect();
+        if let Some(stored) = self.force_influence.get() {
+            // The sums are the stored influence times the strengths, per component.
+            let [x, y, z] = stored.each_ref().map(|t| {
+                let mut out = vec![0.0; targets.len() * width];
+                kernel::table_products(t, n, &columns, &mut out);
+                out
+            });
             let evaluated = targets
                 .iter()
                 .enumerate()
                 .map(|(a, &j)| {
-                    let row = &stored[a * n..(a + 1) * n];
-                    let mut sums: Velocities = Vec::with_capacity(width);
-                    for pair in strengths.chunks(2) {
-                        let (g0, g1) = (&pair[0], pair.get(1).unwrap_or(&pair[0]));
-                        let (mut s0, mut s1) = (Vector3::zeros(), Vector3::zeros());
-                        for ((v, w0), w1) in row.iter().zip(g0).zip(g1) {
-                            s0 += v * *w0;
-                            s1 += v * *w1;
-                        }
-                        sums.push(s0);
-                        if pair.len() == 2 {
-                            sums.push(s1);
-                        }
-                    }
-                    let (direct, image) = sums.split_at(k);
-                    (j, direct.to_vec(), image_of(j, image))
+                    let at = |c: usize| a * width + c;
+                    split(j, (0..width).map(|c| Vector3::new(x[at(c)], y[at(c)], z[at(c)])).collect())
                 })
                 .collect();
             return Self::by_panel(n, mirror, evaluated);
         }
+        // Row-major, so that the accumulation below reads a horseshoe's strengths contiguously.
+        let weights: Vec<f64> = (0..n).flat_map(|i| columns.iter().map(move |c| c[i])).collect();
         let chunks: Vec<&[usize]> = targets.chunks(LANES).collect();
         let evaluated: Vec<Vec<(usize, Velocities, Option<Velocities>)>> = chunks
             .par_iter()
@@ -1060,15 +1117,10 @@ impl VortexLattice {
                         }
                     }
                 }
-                let (direct, image) = sums.split_at(k);
                 chunk
                     .iter()
                     .enumerate()
-                    .map(|(lane, &j)| {
-                        let d = direct.iter().map(|w| stretch.apply(&w.lane(lane))).collect();
-                        let img: Velocities = image.iter().map(|w| stretch.apply(&w.lane(lane))).collect();
-                        (j, d, image_of(j, &img))
-                    })
+                    .map(|(lane, &j)| split(j, sums.iter().map(|w| stretch.apply(&w.lane(lane))).collect()))
                     .collect()
             })
             .collect();
@@ -1108,32 +1160,41 @@ impl VortexLattice {
         }
     }
 
+    /// Computes and keeps [`VortexLattice::force_influence`] (once): each later pass over the force
+    /// points reads it instead of evaluating the kernel ([`VlmOptions::store_force_influence`]).
+    pub(crate) fn keep_force_influence(&self) {
+        self.force_influence.get_or_init(|| self.force_influence());
+    }
+
     /// The velocity of every horseshoe (unit strength) at each of [`VortexLattice::force_targets`]'s
-    /// force points, a target's horseshoes after another's.
-    fn force_influence(&self) -> Vec<Vector3<f64>> {
+    /// force points, by component, a target's horseshoes after another's.
+    fn force_influence(&self) -> [Vec<f64>; 3] {
         let (n, panels) = (self.len(), &self.lattice.panels);
         let targets = self.force_targets();
         let stretch = self.horseshoes.stretch;
-        let blocks: Vec<Vec<Vector3<f64>>> = targets
+        let blocks: Vec<[Vec<f64>; 3]> = targets
             .par_chunks(LANES)
             .map_init(Scratch::default, |scratch, chunk| {
                 let mids: Vec<Vector3<f64>> = chunk.iter().map(|&j| stretch.apply(&panels[j].force_point)).collect();
                 let components: Vec<usize> = chunk.iter().map(|&j| component_of(&self.lattice, j)).collect();
                 let (wide, lanes) = (Wide::gather(&mids), gather_components(&components));
-                let mut block = vec![Vector3::zeros(); chunk.len() * n];
+                let mut block = [vec![0.0; chunk.len() * n], vec![0.0; chunk.len() * n], vec![0.0; chunk.len() * n]];
                 for s in &self.horseshoes.strips {
                     self.horseshoes.strip_wide(s, &wide, &lanes, scratch, None);
                     for (row, v) in scratch.out.iter().enumerate() {
                         for lane in 0..chunk.len() {
-                            block[lane * n + s.first + row] = stretch.apply(&v.lane(lane));
+                            let v = stretch.apply(&v.lane(lane));
+                            for (b, v) in block.iter_mut().zip([v.x, v.y, v.z]) {
+                                b[lane * n + s.first + row] = v;
+                            }
                         }
                     }
                 }
                 block
             })
             .collect();
-        // Each block holds its targets' horseshoes one target after another, as the result does.
-        blocks.concat()
+        // Each block holds its targets one after another, as the result does.
+        std::array::from_fn(|c| blocks.iter().flat_map(|b| b[c].iter().copied()).collect())
     }
 
     /// The viscous force of every strip with a polar ([`morph_geometry::StripPolar`]), as AVL
@@ -1286,6 +1347,15 @@ pub(crate) type Columns = Vec<(Vector3<f64>, Vector3<f64>)>;
 /// Induced velocities, one per right-hand side.
 type Velocities = Vec<Vector3<f64>>;
 
+/// Where the sums of a column's mirror-image strengths come from: the column's own sums (a
+/// symmetric column), their negatives (an antisymmetric one), or a column of their own.
+#[derive(Debug, Clone, Copy)]
+enum Image {
+    Same(usize),
+    Negated(usize),
+    Own(usize),
+}
+
 /// How close a control point may come to a bound segment: 1e-9 reference chords.
 fn tolerance(reference: &Reference) -> f64 {
     1e-9 * reference.chord
@@ -1314,6 +1384,12 @@ impl Onset {
             ],
             unit_rotation: std::array::from_fn(|axis| flip(stability_to_body(flow.alpha, Vector3::ith(axis, 1.0)))),
         }
+    }
+
+    /// A steady onset of this freestream and rotation (no rates with respect to the variables).
+    fn of_motion(freestream: Vector3<f64>, rotation: Vector3<f64>, reference: Vector3<f64>) -> Self {
+        let zero = Vector3::zeros();
+        Self { freestream, rotation, reference, freestream_rate: [zero; 2], unit_rotation: [zero; 3] }
     }
 
     /// The air relative to a point moving with the surface at `velocity`.

@@ -73,9 +73,13 @@ fn updates_hold_the_shape_and_agree_at_their_own_flow() {
     let update = input(0.04, 0.1, -0.02, &morphing, 1.0);
     let later = input(0.04, 0.1, -0.02, &morphing, 1.013);
     assert_eq!(at_rate.loads(&update).unwrap(), at_rate.loads(&later).unwrap());
-    assert_eq!(at_rate.loads(&update).unwrap(), every.loads(&update).unwrap());
+    // The held shape's flow basis against the direct solve of a new shape: rounding apart.
+    let (basis, direct) = (at_rate.loads(&update).unwrap(), every.loads(&update).unwrap());
+    assert_relative_eq!(basis.force, direct.force, epsilon = 1e-12);
+    assert_relative_eq!(basis.moment, direct.moment, epsilon = 1e-12);
     assert_ne!(every.loads(&later).unwrap(), every.loads(&update).unwrap());
-    assert_eq!(at_rate.statistics().shapes, 1);
+    // The update's shape and, built beside it, the next update's.
+    assert_eq!(at_rate.statistics().shapes, 1 + LoopOptions::default().ahead);
     // Linearised and held coefficients equal the solve at the flow of the update's first call...
     let exact = at_rate.loads(&update).unwrap();
     for between in [Between::Linearised, Between::Hold] {
@@ -95,6 +99,32 @@ fn updates_hold_the_shape_and_agree_at_their_own_flow() {
     let held = model(Refresh::Rate(50.0), Between::Hold);
     held.loads(&update).unwrap();
     assert!((held.loads(&moved).unwrap().force.z - exact.force.z).abs() > 0.05 * exact.force.z.abs());
+}
+
+/// The held shape's basis is the direct solve of that shape at any flow and deflection (the
+/// closed loop's elevator moving at every evaluation), whichever later shapes are built beside it:
+/// within 10⁻¹⁰ of the largest load (force in N, moment in N·m; rounding apart, they differ by
+/// about 10⁻¹²) of a new shape solved at each evaluation, at update instants where the two see
+/// the same shape.
+#[test]
+fn the_held_shape_is_solved_exactly_whatever_is_built_ahead() {
+    let file = AircraftDefinition::thesis_mav();
+    let morphing =
+        Morphing::from([Schedule::ramp(0.0, 0.5, 0.0, 2.0).unwrap(), Schedule::ramp(0.2, 0.8, 0.5, 1.5).unwrap()]);
+    let options = LoopOptions::default();
+    let direct = LatticeInTheLoop::new(&file, morphing, options.with_refresh(Refresh::EveryEvaluation)).unwrap();
+    for ahead in [0, 1, 3] {
+        let held = LatticeInTheLoop::new(&file, morphing, options.with_ahead(ahead)).unwrap();
+        for k in 0..12 {
+            let time = 0.6 + 0.02 * k as f64;
+            let i = input(0.03 + 0.01 * k as f64, 0.2 - 0.05 * k as f64, -0.02 + 0.007 * k as f64, &morphing, time);
+            let (a, b) = (held.loads(&i).unwrap(), direct.loads(&i).unwrap());
+            let scale = b.force.norm().max(b.moment.norm());
+            assert_relative_eq!(a.force, b.force, epsilon = 1e-10 * scale);
+            assert_relative_eq!(a.moment, b.moment, epsilon = 1e-10 * scale);
+        }
+        assert!(held.statistics().shapes >= 12, "ahead {ahead}: {:?}", held.statistics());
+    }
 }
 
 /// Sweeping back moves the outer panels aft with the air: they see less airspeed and the wing

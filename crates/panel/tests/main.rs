@@ -4,6 +4,7 @@
 mod avl_reference;
 mod avl_samples;
 mod drag_tables;
+mod flow_basis;
 mod in_the_loop;
 mod metamorphic;
 mod panel_folds;

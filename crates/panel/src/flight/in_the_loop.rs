@@ -9,6 +9,13 @@
 //! through the air. Between updates the held shape is solved at each evaluation's flow, or its
 //! loads are held or extended to the current flow by its derivatives ([`Between`]).
 //!
+//! Solving the held shape is exact and costs little: each shape's [`FlowBasis`] solves the
+//! lattice once for the six unit onsets and its own motion, after which an evaluation's loads are
+//! a quadratic form of its flow (and, where its deflections are not the basis's, one more column
+//! for the change). A new shape's lattice, factorisation and basis are the cost, and at a
+//! [`Refresh::Rate`] the next updates' shapes, which the schedules give, are built beside it
+//! ([`LoopOptions::ahead`]): several lattices side by side keep both cores busier than one.
+//!
 //! What it is and is not:
 //! - Quasi-steady: the lattice of each instant with that instant's surface velocities, no shed
 //!   wake and no $\partial\Gamma/\partial t$ term (the unsteady lattice, [`crate::unsteady`], has
@@ -47,12 +54,14 @@ use crate::error::{PanelError, Result};
 use crate::flow::{body_to_stability, FlowCondition};
 use crate::loads::{Coefficients, StabilityDerivatives};
 use crate::surface_motion::SurfaceMotion;
-use crate::vortex_lattice::{VlmOptions, VortexLattice};
+use crate::vortex_lattice::{FlowBasis, VlmOptions, VortexLattice};
 use morph_dynamics_core::aero::{AeroInput, AeroLoads, AeroModel};
 use morph_dynamics_core::morph::Morphing;
 use morph_dynamics_core::DynamicsError;
 use morph_geometry::definition::AircraftDefinition;
 use morph_geometry::Lattice;
+use rayon::prelude::*;
+use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
@@ -68,7 +77,8 @@ pub enum Refresh {
 /// What the model does between two updates of a [`Refresh::Rate`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Between {
-    /// Solves the held shape at each evaluation's flow (its factorisation kept): exact in the flow.
+    /// Solves the held shape at each evaluation's flow (by its [`FlowBasis`]): exact in the flow
+    /// and the deflections (the direct solve's loads to 10⁻¹⁰).
     #[default]
     Solve,
     /// Extends the coefficients of the update's flow to each evaluation's flow by their derivatives
@@ -89,6 +99,9 @@ pub struct LoopOptions {
     pub between: Between,
     /// Include the surfaces' own velocity (from the schedules' rates) in the flow they see.
     pub surface_motion: bool,
+    /// How many later updates' shapes are built with each new one, at a [`Refresh::Rate`] (the
+    /// schedules give them): lattices built side by side use the cores better than one alone.
+    pub ahead: usize,
     /// The lattice's options.
     pub vlm: VlmOptions,
 }
@@ -96,7 +109,13 @@ pub struct LoopOptions {
 impl Default for LoopOptions {
     /// A 50 Hz update, each evaluation solved, with the surfaces' motion, on the default lattice.
     fn default() -> Self {
-        Self { refresh: Refresh::Rate(50.0), between: Between::Solve, surface_motion: true, vlm: VlmOptions::default() }
+        Self {
+            refresh: Refresh::Rate(50.0),
+            between: Between::Solve,
+            surface_motion: true,
+            ahead: AHEAD,
+            vlm: VlmOptions::default(),
+        }
     }
 }
 
@@ -109,6 +128,11 @@ impl LoopOptions {
     /// These options with another treatment between updates.
     pub fn with_between(self, between: Between) -> Self {
         Self { between, ..self }
+    }
+
+    /// These options building `ahead` later updates' shapes with each new one.
+    pub fn with_ahead(self, ahead: usize) -> Self {
+        Self { ahead, ..self }
     }
 
     /// These options with the surfaces' motion on or off.
@@ -128,13 +152,15 @@ pub struct LoopStatistics {
     pub evaluations: usize,
 }
 
-/// One shape's factorised lattice, its motion and its reference area, chord and span.
+/// One shape's factorised lattice, its motion and its reference area, chord and span, and for
+/// [`Between::Solve`] its flow basis (the loads at any flow from the columns solved once).
 #[derive(Debug)]
 struct Shape {
     key: Vec<u64>,
-    model: VortexLattice,
+    model: Arc<VortexLattice>,
     motion: Option<SurfaceMotion>,
     reference: [f64; 3],
+    basis: Option<FlowBasis>,
 }
 
 /// The coefficients of an update's flow, and their derivatives for [`Between::Linearised`].
@@ -161,8 +187,12 @@ pub struct LatticeInTheLoop {
     counts: [AtomicUsize; 3],
 }
 
-/// How many recent shapes are kept (a step's stages straddle at most two updates).
+/// How many recent shapes are kept besides those built ahead (a step's stages straddle at most
+/// two updates).
 const KEPT_SHAPES: usize = 2;
+
+/// The default [`LoopOptions::ahead`].
+const AHEAD: usize = 1;
 
 impl Clone for LatticeInTheLoop {
     /// A model with the same definition, schedules and options, and no shapes built yet.
@@ -230,26 +260,73 @@ impl LatticeInTheLoop {
 
     /// The shape (values and rates) an evaluation at `input` sees, and the update slot it is in.
     fn shape_at(&self, input: &AeroInput) -> (Vec<f64>, Vec<f64>, i64) {
-        let rates_at = |t: f64| self.morphing.rates_at(t).values().to_vec();
         match self.options.refresh {
-            Refresh::EveryEvaluation => (input.morph.values().to_vec(), rates_at(input.time), 0),
+            Refresh::EveryEvaluation => {
+                (input.morph.values().to_vec(), self.morphing.rates_at(input.time).values().to_vec(), 0)
+            }
             Refresh::Rate(hz) => {
                 // The last update instant; a stage a rounding error short of it belongs to it.
                 let slot = (input.time * hz + 1e-9).floor() as i64;
-                let t = slot as f64 / hz;
-                (self.morphing.at(t).values().to_vec(), rates_at(t), slot)
+                let (values, rates) = self.slot_state(hz, slot);
+                (values, rates, slot)
             }
         }
     }
 
-    /// The factorised lattice of a shape, built unless one of the last is the same.
-    fn shape(&self, values: &[f64], rates: &[f64]) -> Result<Arc<Shape>> {
+    /// The schedules' shape (values and rates) at update `slot` of a rate `hz`.
+    fn slot_state(&self, hz: f64, slot: i64) -> (Vec<f64>, Vec<f64>) {
+        let t = slot as f64 / hz;
+        (self.morphing.at(t).values().to_vec(), self.morphing.rates_at(t).values().to_vec())
+    }
+
+    /// What identifies a shape: its values, and its rates if its surfaces' motion counts.
+    fn key(&self, values: &[f64], rates: &[f64]) -> Vec<u64> {
         let moving = self.options.surface_motion && rates.iter().any(|r| *r != 0.0);
-        let key: Vec<u64> = values.iter().chain(rates.iter().filter(|_| moving)).map(|v| v.to_bits()).collect();
+        values.iter().chain(rates.iter().filter(|_| moving)).map(|v| v.to_bits()).collect()
+    }
+
+    /// The factorised lattice of a shape, built unless one of the last is the same; with it, at a
+    /// [`Refresh::Rate`], the shapes of the next [`LoopOptions::ahead`] updates (the schedules give
+    /// them). Bases ([`Between::Solve`]) are solved with the deflections of `flow`.
+    fn shape(&self, values: &[f64], rates: &[f64], slot: i64, flow: &FlowCondition) -> Result<Arc<Shape>> {
+        let key = self.key(values, rates);
         let mut shapes = self.shapes.lock().map_err(|_| PanelError::Poisoned("the lattice in the loop's shapes"))?;
         if let Some(s) = shapes.iter().find(|s| s.key == key) {
             return Ok(s.clone());
         }
+        let mut wanted = vec![(key, values.to_vec(), rates.to_vec())];
+        if let Refresh::Rate(hz) = self.options.refresh {
+            for ahead in 1..=self.options.ahead {
+                let (v, r) = self.slot_state(hz, slot + ahead as i64);
+                let k = self.key(&v, &r);
+                if !shapes.iter().any(|s| s.key == k) && !wanted.iter().any(|w| w.0 == k) {
+                    wanted.push((k, v, r));
+                }
+            }
+        }
+        // Several lattices built side by side keep both cores busier than one lattice's own
+        // parallel parts. A later shape that fails is dropped, and built again (and its error
+        // returned) when the flight reaches it.
+        let built: Vec<Result<Shape>> =
+            wanted.into_par_iter().map(|(k, v, r)| self.build(k, &v, &r, &flow.controls)).collect();
+        let mut built = built.into_iter();
+        let shape = Arc::new(built.next().expect("the shape asked for")?);
+        let later: Vec<Arc<Shape>> = built.filter_map(|s| s.ok().map(Arc::new)).collect();
+        self.counts[0].fetch_add(1 + later.len(), Ordering::Relaxed);
+        shapes.splice(0..0, std::iter::once(shape.clone()).chain(later));
+        shapes.truncate(KEPT_SHAPES + self.options.ahead);
+        Ok(shape)
+    }
+
+    /// Builds the lattice of a shape, its motion and, for [`Between::Solve`], its basis.
+    fn build(
+        &self,
+        key: Vec<u64>,
+        values: &[f64],
+        rates: &[f64],
+        deflections: &BTreeMap<String, f64>,
+    ) -> Result<Shape> {
+        let moving = self.options.surface_motion && rates.iter().any(|r| *r != 0.0);
         let definition = &self.definition;
         let cg = definition.centre_of_gravity(values)?;
         let lattice_at =
@@ -257,20 +334,30 @@ impl LatticeInTheLoop {
         let geometry = super::polars::geometry(definition, values, cg)?;
         let lattice = Lattice::new(&geometry.surfaces)?;
         let motion = if moving { Some(SurfaceMotion::of_shape_change(lattice_at, values, rates)?) } else { None };
-        let store = self.options.between == Between::Solve || self.options.refresh == Refresh::EveryEvaluation;
-        let model =
-            VortexLattice::new(lattice, geometry.reference, self.options.vlm.with_stored_force_influence(store))?;
+        // The force points' influence (kept) makes the basis's columns' velocities, and each
+        // change of deflection's, a matrix product.
+        let every = self.options.refresh == Refresh::EveryEvaluation;
+        let store = every || self.options.between == Between::Solve;
+        let model = Arc::new(VortexLattice::new(
+            lattice,
+            geometry.reference,
+            self.options.vlm.with_stored_force_influence(store),
+        )?);
+        let basis = if self.options.between == Between::Solve && !every {
+            Some(FlowBasis::new(model.clone(), deflections, motion.clone())?)
+        } else {
+            None
+        };
         let r = geometry.reference;
-        let shape = Arc::new(Shape { key, model, motion, reference: [r.area, r.chord, r.span] });
-        self.counts[0].fetch_add(1, Ordering::Relaxed);
-        shapes.insert(0, shape.clone());
-        shapes.truncate(KEPT_SHAPES);
-        Ok(shape)
+        Ok(Shape { key, model, motion, reference: [r.area, r.chord, r.span], basis })
     }
 
     /// The coefficients (drag with the profile drag) of a shape at a flow.
     fn solve(&self, shape: &Shape, flow: &FlowCondition) -> Result<Coefficients> {
         self.counts[1].fetch_add(1, Ordering::Relaxed);
+        if let Some(basis) = &shape.basis {
+            return Ok(basis.loads(flow)?.coefficients);
+        }
         let solution = match &shape.motion {
             Some(motion) => shape.model.solve_moving(flow, motion)?,
             None => shape.model.solve(flow)?,
@@ -334,8 +421,8 @@ impl AeroModel for LatticeInTheLoop {
         self.counts[2].fetch_add(1, Ordering::Relaxed);
         let evaluate = || -> Result<([f64; 3], Coefficients)> {
             let (values, rates, slot) = self.shape_at(input);
-            let shape = self.shape(&values, &rates)?;
             let flow = adapter::flow(input, &self.channels, 1.0);
+            let shape = self.shape(&values, &rates, slot, &flow)?;
             let c = match (self.options.refresh, self.options.between) {
                 (Refresh::EveryEvaluation, _) | (_, Between::Solve) => self.solve(&shape, &flow)?,
                 _ => self.at_update(slot, &shape, &flow)?,
