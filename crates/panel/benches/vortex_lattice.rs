@@ -179,6 +179,46 @@ fn in_the_loop(c: &mut Criterion) {
     group.finish();
 }
 
+/// One shape of the default aircraft in the loop (328 vortices, sweeping and stretching): the
+/// flow basis's loads at a flow of its own deflection and of another, against the direct solve of
+/// the same model; and what a new shape costs: its lattice, factorisation and stored force-point
+/// influence, then its basis.
+fn flow_basis(c: &mut Criterion) {
+    use morph_geometry::definition::AircraftDefinition;
+    use morph_panel::flight::polars::geometry;
+    use morph_panel::vortex_lattice::FlowBasis;
+    use morph_panel::SurfaceMotion;
+    use std::collections::BTreeMap;
+    use std::sync::Arc;
+    let mut group = c.benchmark_group("flow_basis_thesis_mav");
+    let file = AircraftDefinition::thesis_mav();
+    let (values, rates) = ([0.2, 0.5], [0.26, 0.5]);
+    let cg = file.centre_of_gravity(&values).unwrap();
+    let lattice_at = |p: &[f64]| Ok(Lattice::new(&geometry(&file, p, cg)?.surfaces)?);
+    let shape = geometry(&file, &values, cg).unwrap();
+    let motion = SurfaceMotion::of_shape_change(lattice_at, &values, &rates).unwrap();
+    let options = VlmOptions::default().with_stored_force_influence(true);
+    let build = || Arc::new(VortexLattice::new(lattice_at(&values).unwrap(), shape.reference, options).unwrap());
+    let model = build();
+    let basis = FlowBasis::new(model.clone(), &BTreeMap::new(), Some(motion.clone())).unwrap();
+    let at = |elevator: f64| FlowCondition {
+        controls: BTreeMap::from([("elevator".to_string(), elevator)]),
+        rates: Vector3::new(0.1, 0.2, 0.0),
+        ..FlowCondition::new(18.0, 0.05)
+    };
+    group.bench_function("loads_at_its_deflection", |b| b.iter(|| black_box(basis.loads(&at(0.0)).unwrap())));
+    group.bench_function("loads_at_another_deflection", |b| b.iter(|| black_box(basis.loads(&at(0.01)).unwrap())));
+    group.bench_function("direct_solve_reference", |b| {
+        b.iter(|| black_box(model.solve_moving(&at(0.01), &motion).unwrap()))
+    });
+    group.sample_size(20);
+    group.bench_function("new_shape_lattice_and_factorisation", |b| b.iter(|| black_box(build())));
+    group.bench_function("new_shape_basis", |b| {
+        b.iter(|| black_box(FlowBasis::new(model.clone(), &BTreeMap::new(), Some(motion.clone())).unwrap()))
+    });
+    group.finish();
+}
+
 /// What a body costs: AVL's supra sample (604 vortices, a 27-segment pod), its lattice built and
 /// its derivatives solved without the pod (the reference) and with it, interleaved (the machine's
 /// drift between two separate benchmarks is larger than the body's share).
@@ -219,5 +259,5 @@ fn body(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench, unsteady, in_the_loop, body);
+criterion_group!(benches, bench, unsteady, in_the_loop, flow_basis, body);
 criterion_main!(benches);

@@ -352,6 +352,7 @@ impl Horseshoes {
                 *s = p + q;
             }
         }
+        // The two halves factorise side by side: at half size one LU does not fill both cores.
         let (a, b) = rayon::join(|| lu(symmetric), || lu(antisymmetric));
         let (a, b) = (a?, b?);
         Ok(System::Mirror(Box::new(MirrorSystem { symmetric: a, antisymmetric: b, right, image, plane })))
