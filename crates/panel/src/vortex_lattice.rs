@@ -1173,29 +1173,28 @@ impl VortexLattice {
         let (n, panels) = (self.len(), &self.lattice.panels);
         let targets = self.force_targets();
         let stretch = self.horseshoes.stretch;
-        let blocks: Vec<[Vec<f64>; 3]> = targets
-            .par_chunks(LANES)
-            .map_init(Scratch::default, |scratch, chunk| {
+        // Each chunk of targets writes its own rows of the three tables in place.
+        let [mut x, mut y, mut z] = [0, 1, 2].map(|_| vec![0.0; targets.len() * n]);
+        x.par_chunks_mut(LANES * n)
+            .zip(y.par_chunks_mut(LANES * n))
+            .zip(z.par_chunks_mut(LANES * n))
+            .zip(targets.par_chunks(LANES))
+            .for_each_init(Scratch::default, |scratch, (((x, y), z), chunk)| {
                 let mids: Vec<Vector3<f64>> = chunk.iter().map(|&j| stretch.apply(&panels[j].force_point)).collect();
                 let components: Vec<usize> = chunk.iter().map(|&j| component_of(&self.lattice, j)).collect();
                 let (wide, lanes) = (Wide::gather(&mids), gather_components(&components));
-                let mut block = [vec![0.0; chunk.len() * n], vec![0.0; chunk.len() * n], vec![0.0; chunk.len() * n]];
                 for s in &self.horseshoes.strips {
                     self.horseshoes.strip_wide(s, &wide, &lanes, scratch, None);
                     for (row, v) in scratch.out.iter().enumerate() {
                         for lane in 0..chunk.len() {
                             let v = stretch.apply(&v.lane(lane));
-                            for (b, v) in block.iter_mut().zip([v.x, v.y, v.z]) {
-                                b[lane * n + s.first + row] = v;
-                            }
+                            let at = lane * n + s.first + row;
+                            (x[at], y[at], z[at]) = (v.x, v.y, v.z);
                         }
                     }
                 }
-                block
-            })
-            .collect();
-        // Each block holds its targets one after another, as the result does.
-        std::array::from_fn(|c| blocks.iter().flat_map(|b| b[c].iter().copied()).collect())
+            });
+        [x, y, z]
     }
 
     /// The viscous force of every strip with a polar ([`morph_geometry::StripPolar`]), as AVL
