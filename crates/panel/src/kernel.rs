@@ -180,21 +180,15 @@ impl pulp::WithSimd for StripOp<'_, '_> {
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
-        strip_lanes(self.shape, self.targets, self.core2, self.soft, self.scratch, self.tolerance)
+        strip_lanes(self)
     }
 }
 
 /// [`strip`]'s body, inlined into each of its compilations.
 #[inline(always)]
-fn strip_lanes(
-    shape: StripShape<'_>,
-    targets: &Wide,
-    core2: &Cores,
-    soft: bool,
-    scratch: &mut Scratch,
-    tolerance: Option<f64>,
-) -> Option<(usize, usize)> {
+fn strip_lanes(op: StripOp<'_, '_>) -> Option<(usize, usize)> {
     // No closures here: a closure is compiled on its own, without the dispatch's features.
+    let StripOp { shape, targets, core2, soft, scratch, tolerance } = op;
     let StripShape { left, right, wake, straight } = shape;
     let Scratch { ends, out } = scratch;
     let n = left.len() - 1;
@@ -366,7 +360,9 @@ mod tests {
             let cores = [core * core; LANES];
             let (mut a, mut b) = (Scratch::default(), Scratch::default());
             let hit_a = strip(shape, &targets, &cores, soft, &mut a, Some(1e-9));
-            let hit_b = strip_lanes(shape, &targets, &cores, soft, &mut b, Some(1e-9));
+            let baseline =
+                StripOp { shape, targets: &targets, core2: &cores, soft, scratch: &mut b, tolerance: Some(1e-9) };
+            let hit_b = strip_lanes(baseline);
             assert_eq!(hit_a, hit_b);
             for (va, vb) in a.out.iter().zip(&b.out) {
                 for lane in 0..LANES {
