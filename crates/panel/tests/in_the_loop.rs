@@ -165,7 +165,10 @@ fn bad_models_are_refused() {
     for hz in [0.0, -1.0, f64::NAN, f64::INFINITY] {
         assert!(LatticeInTheLoop::new(&file, two, LoopOptions::default().with_refresh(Refresh::Rate(hz))).is_err());
     }
+    assert!(LatticeInTheLoop::new(&file, two, LoopOptions::default().with_ahead(usize::MAX)).is_err());
     let model = LatticeInTheLoop::new(&file, two, LoopOptions::default()).unwrap();
+    // An instant no update reaches is still an answer, or an error, not a panic.
+    let _ = model.loads(&input(0.0, 0.0, 0.0, &two, f64::MAX));
     let mut bad = input(0.0, 0.0, 0.0, &two, 0.0);
     bad.density = f64::NAN;
     assert!(model.loads(&bad).is_err());

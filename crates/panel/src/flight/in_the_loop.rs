@@ -100,7 +100,8 @@ pub struct LoopOptions {
     /// Include the surfaces' own velocity (from the schedules' rates) in the flow they see.
     pub surface_motion: bool,
     /// How many later updates' shapes are built with each new one, at a [`Refresh::Rate`] (the
-    /// schedules give them): lattices built side by side use the cores better than one alone.
+    /// schedules give them): lattices built side by side use the cores better than one alone. At
+    /// most 8.
     pub ahead: usize,
     /// The lattice's options.
     pub vlm: VlmOptions,
@@ -194,6 +195,9 @@ const KEPT_SHAPES: usize = 2;
 /// The default [`LoopOptions::ahead`].
 const AHEAD: usize = 1;
 
+/// The most [`LoopOptions::ahead`] may be (more only holds more shapes).
+const MAX_AHEAD: usize = 8;
+
 impl Clone for LatticeInTheLoop {
     /// A model with the same definition, schedules and options, and no shapes built yet.
     fn clone(&self) -> Self {
@@ -213,6 +217,13 @@ impl LatticeInTheLoop {
                 name: "number of morph schedules",
                 value: morphing.len() as f64,
                 valid: "one per parameter of the definition",
+            }));
+        }
+        if options.ahead > MAX_AHEAD {
+            return Err(PanelError::Dynamics(DynamicsError::OutOfRange {
+                name: "shapes built ahead",
+                value: options.ahead as f64,
+                valid: "at most 8",
             }));
         }
         if let Refresh::Rate(hz) = options.refresh {
@@ -297,7 +308,7 @@ impl LatticeInTheLoop {
         let mut wanted = vec![(key, values.to_vec(), rates.to_vec())];
         if let Refresh::Rate(hz) = self.options.refresh {
             for ahead in 1..=self.options.ahead {
-                let (v, r) = self.slot_state(hz, slot + ahead as i64);
+                let (v, r) = self.slot_state(hz, slot.saturating_add(ahead as i64));
                 let k = self.key(&v, &r);
                 if !shapes.iter().any(|s| s.key == k) && !wanted.iter().any(|w| w.0 == k) {
                     wanted.push((k, v, r));

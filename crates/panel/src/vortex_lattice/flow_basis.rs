@@ -1,20 +1,6 @@
-//! A factorised lattice's loads at any onset flow from a few solves made once.
-//!
-//! The strengths are linear in the onset: the freestream $\mathbf V$ and the rotation
-//! $\boldsymbol\omega$ (six numbers in geometry axes) and, on a moving surface, its own velocity (a
-//! seventh column of weight one). The near-field loads (Kutta–Joukowski on the bound segments with
-//! the total velocity, and on the legs' parts on the surface with the onset) are bilinear in the
-//! strengths and the velocities, so with $\mu = (\mathbf V, \boldsymbol\omega, 1)$ they are a
-//! quadratic form, $\mathbf F = \rho\sum_{ab}\mu_a\mu_b\\,\mathbf F_{ab}$ and the same for the moment: the
-//! columns solved once with their induced velocities, each flow costs 49 terms instead of a solve.
-//!
-//! A deflection turns the normals of its panels in the tangency condition only. A flow whose
-//! deflections are not the basis's adds the strengths of the change on those rows (one column
-//! solved with the same factorisation) and their loads, one pass over the force points: exact,
-//! and still cheaper than a solve. Bodies and section polars make the loads other than quadratic
-//! in the onset; a lattice with either is solved in full at every flow.
+//! A factorised lattice's loads at any onset flow from a few solves made once ([`FlowBasis`]).
 
-use super::{Onset, VortexLattice};
+use super::{LegPiece, Onset, VortexLattice};
 use crate::error::{PanelError, Result};
 use crate::flow::FlowCondition;
 use crate::loads::Loads;
@@ -24,15 +10,29 @@ use nalgebra::{Matrix3, Vector3};
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
-/// The near-field loads of a [`VortexLattice`] as an exact function of the flow (see the
-/// [module](self)): equal to [`VortexLattice::solve`]'s (or [`VortexLattice::solve_moving`]'s)
-/// total loads to rounding, for every airspeed, angle, rate, density and deflection.
+/// The near-field loads of a [`VortexLattice`] as an exact function of the flow: equal to
+/// [`VortexLattice::solve`]'s (or [`VortexLattice::solve_moving`]'s) total loads to rounding, for
+/// every airspeed, angle, rate, density and deflection.
+///
+/// The strengths are linear in the onset: the freestream $\mathbf V$ and the rotation
+/// $\boldsymbol\omega$ (six numbers in geometry axes) and, on a moving surface, its own velocity (a
+/// seventh column of weight one). The near-field loads (Kutta–Joukowski on the bound segments with
+/// the total velocity, and on the legs' parts on the surface with the onset) are bilinear in the
+/// strengths and the velocities, so with $\mu = (\mathbf V, \boldsymbol\omega, 1)$ they are a
+/// quadratic form, $\mathbf F = \rho\sum_{ab}\mu_a\mu_b\\,\mathbf F_{ab}$ and the same for the moment: the
+/// columns solved once with their induced velocities, each flow costs 49 terms instead of a solve.
+///
+/// A deflection turns the normals of its panels in the tangency condition only. A flow whose
+/// deflections are not the basis's adds the strengths of the change on those rows (one column
+/// solved with the same factorisation) and their loads, one pass over the force points: exact,
+/// and still cheaper than a solve. Bodies and section polars make the loads other than quadratic
+/// in the onset; a lattice with either is solved in full at every flow.
 ///
 /// ```
 /// use morph_geometry::{Lattice, LiftingSurface, MorphParameters, Reference, Spacing};
 /// use morph_panel::vortex_lattice::FlowBasis;
 /// use morph_panel::{FlowCondition, VlmOptions, VortexLattice};
-/// use nalgebra::{Matrix3, Vector3};
+/// use nalgebra::Vector3;
 /// use std::sync::Arc;
 ///
 /// let wing = MorphParameters::rectangular(5.0, 1.0, 0.12).wing("wing")?;
@@ -164,7 +164,7 @@ struct LegSums {
 }
 
 impl LegSums {
-    fn new(pieces: &[(Vector3<f64>, Vector3<f64>, Vector3<f64>)], reference: Vector3<f64>) -> Self {
+    fn new(pieces: &[LegPiece], reference: Vector3<f64>) -> Self {
         let mut sums =
             Self { q: Vector3::zeros(), s: 0.0, rq: Matrix3::zeros(), t: Vector3::zeros(), motion: Default::default() };
         for (point, q, v) in pieces {
