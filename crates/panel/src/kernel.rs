@@ -300,6 +300,9 @@ impl pulp::WithSimd for TableProducts<'_> {
     fn with_simd<S: pulp::Simd>(self, _: S) {
         let Self { table, n, strengths, out } = self;
         let w = strengths.len();
+        if n == 0 || w == 0 {
+            return;
+        }
         for (a, column) in table.chunks_exact(n).enumerate() {
             for c in (0..w).step_by(2) {
                 let (s0, s1) = (&strengths[c], &strengths[(c + 1).min(w - 1)]);

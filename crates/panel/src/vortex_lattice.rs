@@ -1049,16 +1049,12 @@ impl VortexLattice {
                     let image: Vec<f64> =
                         (0..n).map(|i| if m.image[i] == i { -gamma[(i, c)] } else { gamma[(m.image[i], c)] }).collect();
                     if image == columns[c] {
-                        Image::Same(c)
-                    } else if image
-                        .iter()
-                        .zip(&columns[c])
-                        .all(|(a, b)| a.to_bits() == (-b).to_bits() || *a == 0.0 && *b == 0.0)
-                    {
-                        Image::Negated(c)
+                        Image { column: c, negated: false }
+                    } else if image.iter().map(|v| -v).eq(columns[c].iter().copied()) {
+                        Image { column: c, negated: true }
                     } else {
                         columns.push(image);
-                        Image::Own(columns.len() - 1)
+                        Image { column: columns.len() - 1, negated: false }
                     }
                 })
                 .collect()
@@ -1070,10 +1066,13 @@ impl VortexLattice {
             let image = mirror.filter(|m| m.image[j] != j).map(|_| {
                 images
                     .iter()
-                    .map(|source| match *source {
-                        Image::Same(c) => reflect(sums[c]),
-                        Image::Negated(c) => -reflect(sums[c]),
-                        Image::Own(c) => reflect(sums[c]),
+                    .map(|&Image { column, negated }| {
+                        let v = reflect(sums[column]);
+                        if negated {
+                            -v
+                        } else {
+                            v
+                        }
                     })
                     .collect()
             });
@@ -1174,10 +1173,12 @@ impl VortexLattice {
         let targets = self.force_targets();
         let stretch = self.horseshoes.stretch;
         // Each chunk of targets writes its own rows of the three tables in place.
+        // (A lattice of bodies alone has no targets: its chunk size is only kept nonzero.)
+        let rows = (LANES * n).max(1);
         let [mut x, mut y, mut z] = [0, 1, 2].map(|_| vec![0.0; targets.len() * n]);
-        x.par_chunks_mut(LANES * n)
-            .zip(y.par_chunks_mut(LANES * n))
-            .zip(z.par_chunks_mut(LANES * n))
+        x.par_chunks_mut(rows)
+            .zip(y.par_chunks_mut(rows))
+            .zip(z.par_chunks_mut(rows))
             .zip(targets.par_chunks(LANES))
             .for_each_init(Scratch::default, |scratch, (((x, y), z), chunk)| {
                 let mids: Vec<Vector3<f64>> = chunk.iter().map(|&j| stretch.apply(&panels[j].force_point)).collect();
@@ -1350,10 +1351,11 @@ type Velocities = Vec<Vector3<f64>>;
 /// Where the sums of a column's mirror-image strengths come from: the column's own sums (a
 /// symmetric column), their negatives (an antisymmetric one), or a column of their own.
 #[derive(Debug, Clone, Copy)]
-enum Image {
-    Same(usize),
-    Negated(usize),
-    Own(usize),
+struct Image {
+    /// The summed column that holds them.
+    column: usize,
+    /// Whether they are that column's negatives.
+    negated: bool,
 }
 
 /// How close a control point may come to a bound segment: 1e-9 reference chords.

@@ -133,3 +133,17 @@ fn the_basis_refuses_what_the_solve_refuses() {
     assert!(basis.loads(&FlowCondition::new(f64::NAN, 0.0)).is_err());
     assert!(basis.loads(&FlowCondition { controls: unknown, ..FlowCondition::new(10.0, 0.0) }).is_err());
 }
+
+/// A model of bodies alone (AVL's `supraf`) keeps its (empty) force-point influence, and its
+/// basis solves each flow in full: the solve's loads exactly.
+#[test]
+fn bodies_alone_keep_an_empty_influence() {
+    let folder = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/avl_samples");
+    let g = AvlGeometry::read(&folder.join("supraf.avl")).unwrap();
+    let options = VlmOptions::avl().with_stored_force_influence(true);
+    let model = Arc::new(VortexLattice::of_bodies(&g.bodies, g.reference, options).unwrap());
+    let basis = FlowBasis::new(model.clone(), &BTreeMap::new(), None).unwrap();
+    assert!(!basis.is_quadratic());
+    let f = FlowCondition { beta: 0.04, ..FlowCondition::new(20.0, 0.06) };
+    assert_eq!(basis.loads(&f).unwrap(), model.solve(&f).unwrap().total);
+}

@@ -292,8 +292,13 @@ impl LatticeInTheLoop {
 
     /// What identifies a shape: its values, and its rates if its surfaces' motion counts.
     fn key(&self, values: &[f64], rates: &[f64]) -> Vec<u64> {
-        let moving = self.options.surface_motion && rates.iter().any(|r| *r != 0.0);
+        let moving = self.moving(rates);
         values.iter().chain(rates.iter().filter(|_| moving)).map(|v| v.to_bits()).collect()
+    }
+
+    /// Whether a shape changing at `rates` moves its surfaces through the air, as the options count it.
+    fn moving(&self, rates: &[f64]) -> bool {
+        self.options.surface_motion && rates.iter().any(|r| *r != 0.0)
     }
 
     /// The factorised lattice of a shape, built unless one of the last is the same; with it, at a
@@ -337,7 +342,7 @@ impl LatticeInTheLoop {
         rates: &[f64],
         deflections: &BTreeMap<String, f64>,
     ) -> Result<Shape> {
-        let moving = self.options.surface_motion && rates.iter().any(|r| *r != 0.0);
+        let moving = self.moving(rates);
         let definition = &self.definition;
         let cg = definition.centre_of_gravity(values)?;
         let lattice_at =
