@@ -5,7 +5,8 @@
 //! morph unsteady --span B --chord C --alpha DEG --speed V \
 //!     --chordwise N --spanwise M [--motion impulsive|pitch|plunge] \
 //!     [--amplitude-deg A | --amplitude-chords H] [--reduced-frequency K] [--cycles N] \
-//!     [--duration-chords S] [--pivot-chords X] --out FILE.csv
+//!     [--duration-chords S] [--pivot-chords X] [--free-wake] [--wake-tree THETA] \
+//!     [--roll-up-tree THETA] --out FILE.csv
 //! ```
 //!
 //! `--spanwise` counts panels per half span. `pitch` turns the wing about the line `X` chords aft
@@ -90,6 +91,10 @@ pub struct UnsteadyArgs {
     /// without it.
     #[arg(long, value_name = "THETA")]
     pub wake_tree: Option<f64>,
+    /// A free wake's roll-up (the velocity at the wake's own vertices) by a tree opened at this
+    /// angle (0 to 1); `--wake-tree`'s angle without it.
+    #[arg(long, value_name = "THETA")]
+    pub roll_up_tree: Option<f64>,
     /// Let the wake roll up, each vertex moving with the local velocity (a free wake), instead
     /// of with the freestream.
     #[arg(long)]
@@ -205,6 +210,9 @@ pub fn run(args: &UnsteadyArgs) -> Result<()> {
     let mut options = UvlmOptions::new(a.speed).with_step(step);
     if let Some(theta) = a.wake_tree {
         options = options.with_wake_tree(theta);
+    }
+    if let Some(theta) = a.roll_up_tree {
+        options = options.with_roll_up_tree(theta);
     }
     if a.free_wake {
         options = options.with_wake(WakeModel::Free);

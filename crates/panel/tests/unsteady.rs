@@ -3,7 +3,9 @@
 
 use morph_geometry::{Lattice, LiftingSurface, MorphParameters, Reference, Spacing};
 use morph_panel::unsteady::theory::{garrick_thrust, theodorsen_lift, wagner};
-use morph_panel::unsteady::{RigidMotion, SurfaceGrid, UnsteadyLattice, UnsteadyLoads, UvlmOptions, WakeModel};
+use morph_panel::unsteady::{
+    Motion, RigidMotion, SurfaceGrid, SurfaceState, UnsteadyLattice, UnsteadyLoads, UvlmOptions, WakeModel,
+};
 use morph_panel::VortexCore;
 use morph_panel::{FlowCondition, VlmOptions, VortexLattice};
 use nalgebra::Complex;
@@ -159,6 +161,10 @@ fn bad_input_is_refused() {
     assert!(UnsteadyLattice::new(motion(), reference(3.0), UvlmOptions::new(f64::NAN)).is_err());
     assert!(UnsteadyLattice::new(motion(), reference(3.0), UvlmOptions::new(1.0).with_step(-1.0)).is_err());
     assert!(UnsteadyLattice::new(motion(), reference(3.0), UvlmOptions::new(1.0).with_max_wake_rows(0)).is_err());
+    for theta in [-0.1, 1.5, f64::NAN] {
+        assert!(UnsteadyLattice::new(motion(), reference(3.0), UvlmOptions::new(1.0).with_wake_tree(theta)).is_err());
+        assert!(UnsteadyLattice::new(motion(), reference(3.0), UvlmOptions::new(1.0).with_roll_up_tree(theta)).is_err());
+    }
     let mut w = UnsteadyLattice::new(motion(), reference(3.0), UvlmOptions::new(1.0)).unwrap();
     assert!(w.run_for(f64::INFINITY).is_err());
     assert!(RigidMotion::new(vec![], 0.0, Vector3::zeros(), Vector3::zeros()).is_err());
@@ -478,4 +484,82 @@ fn the_wake_tree_is_the_direct_sum_when_opened_and_close_when_not() {
     let free = run(WakeModel::Free, None, 40);
     assert!(largest_difference(&free, &run(WakeModel::Free, Some(0.0), 40)) < 1e-12);
     assert!(largest_difference(&free, &run(WakeModel::Free, Some(0.05), 40)) < 2e-4);
+}
+
+/// A motion that claims nothing of itself (neither stationary nor rigid): the solver assembles
+/// and factorises its matrix at every step.
+struct Unknown(RigidMotion);
+
+impl Motion for Unknown {
+    fn surfaces(&self, t: f64) -> morph_panel::Result<Vec<SurfaceState>> {
+        self.0.surfaces(t)
+    }
+
+    fn reference_point(&self, t: f64) -> Vector3<f64> {
+        self.0.reference_point(t)
+    }
+}
+
+/// Surfaces that stand still keep their one factorisation with a free wake too (the newest wake
+/// row sits where the kinematic velocity puts it, Katz & Plotkin §13.8): the loads are those of
+/// assembling and factorising every step, to 1e-10 of the largest; and a symmetric wing's wake,
+/// rolled up by the tree, stays its own mirror image to the last bit.
+#[test]
+fn a_stationary_free_wake_keeps_one_factorisation_and_its_symmetry() {
+    let options = UvlmOptions::new(1.0)
+        .with_step(0.25)
+        .with_wake(WakeModel::Free)
+        .with_core(VortexCore::Uniform(0.05))
+        .with_wake_tree(0.2)
+        .with_roll_up_tree(0.7);
+    let motion = || wing(4.0, 3, 8, 0.08);
+    let mut kept = UnsteadyLattice::new(motion(), reference(4.0), options).unwrap();
+    let mut assembled = UnsteadyLattice::new(Unknown(motion()), reference(4.0), options).unwrap();
+    let (a, b) = (lift(&kept.run_for(10.0).unwrap()), lift(&assembled.run_for(10.0).unwrap()));
+    assert_eq!((kept.factorisations(), assembled.factorisations()), (1, a.len()));
+    let size = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(a.iter().zip(&b).all(|(x, y)| (x - y).abs() <= 1e-10 * size));
+    let rows = kept.wake_rows(0).unwrap();
+    assert_eq!(rows.len(), 41);
+    for row in rows {
+        for (p, q) in row.iter().zip(row.iter().rev()) {
+            // To the bit: the mirror image's velocity is its partner's, mirrored.
+            assert_eq!(Vector3::new(p.x, -p.y, p.z), *q);
+        }
+    }
+    // The wake did roll up: its tips moved inboard and off the prescribed wake's sheet (which
+    // stays at the trailing edge's height).
+    let rows = kept.wake_rows(0).unwrap();
+    let (edge, last) = (rows[0][0], rows[40][0]);
+    assert!(last.y > edge.y + 0.05 && (last.z - edge.z).abs() > 0.02, "{edge} {last}");
+}
+
+/// A free wake's roll-up by a tree of its own vertices (`UvlmOptions::roll_up_tree`), the wake's
+/// flow at the surfaces summed directly, over 40 steps of a pitching wing with a core of 5 % of the
+/// chord: opened everywhere (θ = 0) it is the direct sum to rounding; the lift's difference grows
+/// with θ and stays within 5e-5 of the largest at θ = 0.7, 1e-4 at 1 (the wake moves by a step's
+/// share of the roll-up's error). Without a core, a wake vortex that passes close to the wing
+/// makes the lift jump on any perturbation (2.6e-2 of the largest at one step at θ = 0.2 here).
+#[test]
+fn the_roll_up_tree_is_the_direct_sum_when_opened_and_close_when_not() {
+    let run = |tree: Option<f64>| {
+        let motion = wing(4.0, 4, 8, 0.05).with_pitch(0.05, 0.8).unwrap();
+        let mut options =
+            UvlmOptions::new(1.0).with_wake(WakeModel::Free).with_step(0.125).with_core(VortexCore::Uniform(0.05));
+        if let Some(theta) = tree {
+            options = options.with_roll_up_tree(theta);
+        }
+        let mut w = UnsteadyLattice::new(motion, reference(4.0), options).unwrap();
+        lift(&(0..40).map(|_| w.advance().unwrap()).collect::<Vec<_>>())
+    };
+    let direct = run(None);
+    let size = direct.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let difference = |other: &[f64]| direct.iter().zip(other).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / size;
+    // The tree's kernel rounds otherwise than the direct sum's, and a free wake carries the
+    // difference from step to step: measured 3.6e-12.
+    let opened = difference(&run(Some(0.0)));
+    assert!(opened < 1e-10, "{opened}");
+    // Measured 5.1e-8, 5.9e-7, 1.4e-6, 3.7e-6, 1.1e-5 and 2.1e-5 at θ = 0.1, 0.2, 0.3, 0.5, 0.7, 1.
+    let e: Vec<f64> = [0.1, 0.3, 0.7, 1.0].iter().map(|&t| difference(&run(Some(t)))).collect();
+    assert!(e.windows(2).all(|w| w[0] < w[1]) && e[2] < 5e-5 && e[3] < 1e-4, "{e:?}");
 }

@@ -8,8 +8,8 @@
 //! steady lattice exactly. At each step $\Delta t$:
 //!
 //! 1. the wake's vertices move with the freestream ([`WakeModel::Prescribed`]) or with the local
-//!    velocity ([`WakeModel::Free`]), the row shed last step to a quarter of the step's travel
-//!    behind the trailing edge ([`SHED_FRACTION`]); a new row of wake rings joins the rings'
+//!    velocity ([`WakeModel::Free`]), the row shed last step to a quarter of the step's kinematic
+//!    travel behind the trailing edge ([`SHED_FRACTION`]); a new row of wake rings joins the rings'
 //!    trailing edge to that row;
 //! 2. the rings' strengths satisfy no flow through the surface at the control points,
 //!    $(\mathbf V_\infty + \mathbf v - \mathbf V_\text{surface})\cdot\mathbf n = 0$, with the newest wake
@@ -82,7 +82,10 @@ pub enum WakeModel {
     #[default]
     Prescribed,
     /// With the local velocity, the freestream plus what every ring induces there (a free wake
-    /// that rolls up; its cost grows with the square of the wake's size).
+    /// that rolls up; its cost grows with the square of the wake's size, or about as N log N with
+    /// [`UvlmOptions::wake_tree`] and [`UvlmOptions::roll_up_tree`]). The row shed last step sits
+    /// where the kinematic velocity puts it (see [`SHED_FRACTION`]); the local flow moves it from
+    /// the next step on.
     Free,
 }
 
@@ -109,9 +112,15 @@ pub struct UvlmOptions {
     /// wake's net vortex segments of radius s at distance R acts as its vortex elements' sum and
     /// first moment where s < θR; the error falls as θ²; θ = 0 is the direct sum); `None` sums
     /// every segment directly. Applies to the old wake's velocity at moving surfaces (a prescribed
-    /// wake kept whole goes into tree blocks carried with the flow) and, for a free wake, to every
-    /// ring's velocity at the wake's vertices.
+    /// wake kept whole goes into tree blocks carried with the flow; otherwise the newest 32 rows
+    /// are summed directly and the older go into one tree) and, for a free wake without
+    /// [`UvlmOptions::roll_up_tree`], to every ring's velocity at the wake's vertices.
     pub wake_tree: Option<f64>,
+    /// A free wake's roll-up, every ring's velocity at the wake's own vertices, by a tree opened at
+    /// this angle, the vertices grouped in a tree of their own (`None` takes
+    /// [`UvlmOptions::wake_tree`]). The loads feel the roll-up's error far less than that of the
+    /// wake's flow at the surfaces, so this angle can be several times wider (`docs/performance.md`).
+    pub roll_up_tree: Option<f64>,
     /// For a rigid motion ([`Motion::is_rigid`]), keep the first step's factorisation and update
     /// it by the change of the newest wake rings' columns (the Woodbury identity) instead of
     /// assembling and factorising every step: the same strengths to rounding.
@@ -132,6 +141,7 @@ impl UvlmOptions {
             memory_limit: DEFAULT_MEMORY_LIMIT,
             update_factorisation: true,
             wake_tree: None,
+            roll_up_tree: None,
         }
     }
 
@@ -164,6 +174,12 @@ impl UvlmOptions {
     /// These options with the wake's far field by a tree opened at `theta` ([`UvlmOptions::wake_tree`]).
     pub fn with_wake_tree(self, theta: f64) -> Self {
         Self { wake_tree: Some(theta), ..self }
+    }
+
+    /// These options with a free wake's roll-up by a tree opened at `theta`
+    /// ([`UvlmOptions::roll_up_tree`]).
+    pub fn with_roll_up_tree(self, theta: f64) -> Self {
+        Self { roll_up_tree: Some(theta), ..self }
     }
 
     /// These options keeping at most `rows` wake rows per surface.
@@ -203,11 +219,13 @@ impl UvlmOptions {
         if self.max_wake_rows == Some(0) {
             return Err(PanelError::Flow { name: "max_wake_rows", value: 0.0, valid: "at least 1" });
         }
-        if let Some(theta) = self.wake_tree {
-            if !(0.0..=1.0).contains(&theta) {
-                return Err(PanelError::Flow {
-                    name: "wake tree's opening angle", value: theta, valid: "0 ≤ θ ≤ 1"
-                });
+        for (name, theta) in
+            [("wake tree's opening angle", self.wake_tree), ("roll-up tree's opening angle", self.roll_up_tree)]
+        {
+            if let Some(theta) = theta {
+                if !(0.0..=1.0).contains(&theta) {
+                    return Err(PanelError::Flow { name, value: theta, valid: "0 ≤ θ ≤ 1" });
+                }
             }
         }
         Ok(())
@@ -308,6 +326,12 @@ pub struct UnsteadyLattice<M: Motion> {
     /// rows they hold.
     forest: Vec<Block>,
     in_blocks: Vec<usize>,
+    /// A free wake's flow at its vertices behind the newest row, evaluated with the last step's
+    /// loads (the same sheet the next step convects the wake in).
+    wake_flow: Option<Vec<Vector3<f64>>>,
+    /// A wake not in blocks, with a tree: the tree of its ring rows older than [`NEAR_ROWS`], built
+    /// once a step after the wake moves.
+    far: Option<SegmentTree>,
 }
 
 /// A block of a prescribed wake's old ring rows as a tree, and the time it was built at: since
@@ -321,6 +345,10 @@ struct Block {
 /// Ring rows a tree block of a prescribed wake holds; rows newer than twice this are evaluated
 /// directly.
 const BLOCK_ROWS: usize = 32;
+
+/// Ring rows of a wake that is not in blocks evaluated directly at the surfaces before its older
+/// rows go to one tree.
+const NEAR_ROWS: usize = 8;
 
 impl<M: Motion> UnsteadyLattice<M> {
     /// The lattice of `motion` at rest at time 0, about to start impulsively.
@@ -384,6 +412,8 @@ impl<M: Motion> UnsteadyLattice<M> {
             factorisations: 0,
             forest: Vec::new(),
             in_blocks: vec![0; surfaces],
+            wake_flow: None,
+            far: None,
         })
     }
 
@@ -437,25 +467,25 @@ impl<M: Motion> UnsteadyLattice<M> {
         // 1. Convect the wake with the flow of the step that ends.
         let induced = match self.options.wake {
             WakeModel::Prescribed => None,
-            WakeModel::Free => {
-                let targets: Vec<Vector3<f64>> =
-                    self.wakes.iter().flat_map(|w| w.rows.iter().flatten().copied()).collect();
-                let sheet = self.full_sheet();
-                Some(match self.options.wake_tree {
-                    Some(theta) => SegmentTree::new(&sheet, theta).velocities(&targets, core2),
-                    None => sheet.velocities(&targets, core2),
-                })
-            }
+            WakeModel::Free => Some(match self.wake_flow.take() {
+                Some(flow) => flow,
+                None => self.free_wake_flow(core2),
+            }),
         };
         let mut k = 0;
         for (wake, rings) in self.wakes.iter_mut().zip(&self.rings) {
             for (r, row) in wake.rows.iter_mut().enumerate() {
                 for (j, v) in row.iter_mut().enumerate() {
-                    let flow = freestream + induced.as_ref().map_or(Vector3::zeros(), |u| u[k]);
                     // The row shed last step goes to the quarter point of the step's travel behind
-                    // the trailing edge it left; older rows move with the flow.
-                    *v = if r == 0 { rings.edge[j] + SHED_FRACTION * dt * flow } else { *v + dt * flow };
-                    k += 1;
+                    // the trailing edge it left, at the kinematic velocity (Katz & Plotkin §13.8);
+                    // older rows move with the flow, a free wake's with what the rings induce.
+                    *v = if r == 0 {
+                        rings.edge[j] + SHED_FRACTION * dt * freestream
+                    } else {
+                        let flow = freestream + induced.as_ref().map_or(Vector3::zeros(), |u| u[k]);
+                        k += 1;
+                        *v + dt * flow
+                    };
                 }
             }
         }
@@ -484,6 +514,7 @@ impl<M: Motion> UnsteadyLattice<M> {
         }
 
         self.grow_forest();
+        self.far = self.far_wake();
 
         // 3. Solve for the rings' strengths.
         let control: Vec<Vector3<f64>> = self.rings.iter().flat_map(|r| r.control.iter().copied()).collect();
@@ -506,13 +537,16 @@ impl<M: Motion> UnsteadyLattice<M> {
         let mut rhs = Mat::<f64>::from_fn(n, 1, |i, _| {
             -(freestream - control_velocities[i]).dot(&normals[i]) - wake_at_control[i]
         });
-        let rigid = self.motion.is_rigid() && self.options.update_factorisation;
-        let updated = match (&self.lu, &self.cache, &self.shed) {
-            (Some(lu), Some(_), _) => {
+        // Surfaces that stand still keep one matrix: the newest wake row sits where the kinematic
+        // velocity puts it.
+        let stationary = self.motion.is_stationary();
+        let rigid = !stationary && self.motion.is_rigid() && self.options.update_factorisation;
+        let updated = match (&self.lu, &self.shed) {
+            (Some(lu), _) if stationary => {
                 lu.solve_in_place(&mut rhs);
                 true
             }
-            (Some(lu), None, Some(shed)) if rigid => {
+            (Some(lu), Some(shed)) if rigid => {
                 let now = self.shed_columns(&control, &normals, core2);
                 lu.solve_updated(&(now - shed), &self.trailing_edge_rings(), &mut rhs)
             }
@@ -536,6 +570,10 @@ impl<M: Motion> UnsteadyLattice<M> {
         }
 
         // 4. Loads.
+        if self.options.wake == WakeModel::Free {
+            // The flow the next step moves the wake in: every ring at its strength now.
+            self.wake_flow = Some(self.free_wake_flow(core2));
+        }
         // Two earlier solves give the second-order rate; the strengths before the start are not one.
         let earlier = (self.solves >= 2).then_some(self.earlier.as_slice());
         let loads = self.loads(&previous, earlier, &force_points, wake_at_force, core2);
@@ -602,16 +640,6 @@ impl<M: Motion> UnsteadyLattice<M> {
         sheet
     }
 
-    /// Every ring of the surfaces and wakes with its current strength.
-    fn full_sheet(&self) -> Sheet {
-        let mut sheet = self.surface_sheet(&self.gamma);
-        for wake in &self.wakes {
-            let rows: Vec<&[Vector3<f64>]> = wake.rows.iter().map(|r| r.as_slice()).collect();
-            sheet.add(&rows, |r, j| wake.strengths[r][j], &[0]);
-        }
-        sheet
-    }
-
     /// A field given at the ring corners (positions or velocities) at the midpoints of the
     /// force-carrying segments, in [`Self::surface_sheet`]'s order.
     fn at_force_points(&self, field: impl Fn(&Rings) -> &[Vector3<f64>]) -> Vec<Vector3<f64>> {
@@ -640,22 +668,65 @@ impl<M: Motion> UnsteadyLattice<M> {
         out
     }
 
-    /// The velocity the wake rings older than the newest row induce at `targets`.
-    fn old_wake_velocities(&self, targets: &[Vector3<f64>], core2: f64) -> Vec<Vector3<f64>> {
-        // The rows not in blocks (all of them without the forest).
-        let mut sheet = Sheet::default();
+    /// The rings summed directly ([`Self::near_rows`] of each wake): with `surfaces`, every ring
+    /// at its strength (the flow a free wake moves in); without, the wake rings older than the
+    /// newest row (whose strength is in the matrix).
+    fn near_sheet(&self, surfaces: bool) -> Sheet {
+        let mut sheet = if surfaces { self.surface_sheet(&self.gamma) } else { Sheet::default() };
         for (wake, blocked) in self.wakes.iter().zip(&self.in_blocks) {
             let rows: Vec<&[Vector3<f64>]> =
-                wake.rows.iter().take(wake.rows.len() - blocked).map(|r| r.as_slice()).collect();
-            sheet.add(&rows, |r, j| if r == 0 { 0.0 } else { wake.strengths[r][j] }, &[]);
+                wake.rows.iter().take(self.near_rows(wake, *blocked)).map(|r| r.as_slice()).collect();
+            if surfaces {
+                // The newest row's leading segments cancel the surfaces' trailing ones.
+                sheet.add(&rows, |r, j| wake.strengths[r][j], &[0]);
+            } else {
+                sheet.add(&rows, |r, j| if r == 0 { 0.0 } else { wake.strengths[r][j] }, &[]);
+            }
         }
-        let tree = self.options.wake_tree.filter(|_| !self.uses_forest()).map(|theta| SegmentTree::new(&sheet, theta));
+        sheet
+    }
+
+    /// The vertex rows of `wake` summed directly: those not in blocks, and with a tree of the far
+    /// wake ([`Self::far_wake`]) only the newest [`NEAR_ROWS`] ring rows.
+    fn near_rows(&self, wake: &Wake, blocked: usize) -> usize {
+        let loose = wake.rows.len() - blocked;
+        if self.whole_wake_tree().is_some() {
+            loose.min(NEAR_ROWS + 1)
+        } else {
+            loose
+        }
+    }
+
+    /// The opening angle of the tree of a wake not in blocks, if it has one.
+    fn whole_wake_tree(&self) -> Option<f64> {
+        self.options.wake_tree.filter(|_| !self.uses_forest())
+    }
+
+    /// The tree of the wakes' ring rows older than [`NEAR_ROWS`] (`None` without a tree, with the
+    /// forest, or with no such rows).
+    fn far_wake(&self) -> Option<SegmentTree> {
+        let theta = self.whole_wake_tree()?;
+        let mut far = Sheet::default();
+        for wake in &self.wakes {
+            if wake.rows.len() > NEAR_ROWS + 1 {
+                let rows: Vec<&[Vector3<f64>]> = wake.rows.iter().skip(NEAR_ROWS).map(|r| r.as_slice()).collect();
+                far.add(&rows, |r, j| wake.strengths[NEAR_ROWS + r][j], &[]);
+            }
+        }
+        (!far.segments.is_empty()).then(|| SegmentTree::new(&far, theta))
+    }
+
+    /// The velocity the wake rings older than the newest row induce at `targets`.
+    fn old_wake_velocities(&self, targets: &[Vector3<f64>], core2: f64) -> Vec<Vector3<f64>> {
+        let sheet = self.near_sheet(false);
         let speed = self.options.airspeed;
         let field = |points: &[Vector3<f64>]| {
-            let mut v = match &tree {
-                Some(tree) => tree.velocities(points, core2),
-                None => sheet.velocities(points, core2),
-            };
+            let mut v = sheet.velocities(points, core2);
+            if let Some(far) = &self.far {
+                for (v, u) in v.iter_mut().zip(far.velocities_grouped(points, core2, far.theta())) {
+                    *v += u;
+                }
+            }
             for block in &self.forest {
                 // The block has moved downstream since it was built: the targets move upstream.
                 let shift = Vector3::new(speed * (self.time - block.built), 0.0, 0.0);
@@ -666,17 +737,106 @@ impl<M: Motion> UnsteadyLattice<M> {
             }
             v
         };
-        // A wake symmetric about y = 0 induces at a target's mirror image the mirror image of its
-        // velocity there: the targets on the left with a partner on the right are not evaluated.
-        let scale = 1e-9 * self.reference.span.max(self.reference.chord);
-        if !self.wakes.iter().all(|w| w.is_symmetric(scale)) {
-            return field(targets);
+        if self.wakes.iter().all(|w| w.is_symmetric(self.mirror_tolerance())) {
+            self.mirrored(targets, field)
+        } else {
+            field(targets)
         }
-        let partners = mirror_partners(targets, scale);
+    }
+
+    /// How far apart a point and a mirror image may lie and still be taken as one.
+    fn mirror_tolerance(&self) -> f64 {
+        1e-9 * self.reference.span.max(self.reference.chord)
+    }
+
+    /// Whether the surfaces and wakes, with their strengths, are their own mirror images about
+    /// y = 0 (each surface and wake spanning from one tip to the other).
+    fn is_symmetric(&self) -> bool {
+        let tolerance = self.mirror_tolerance();
+        let largest = self.gamma.iter().fold(0.0f64, |m, g| m.max(g.abs()));
+        let mirrored = |a: &[Vector3<f64>]| {
+            a.iter().zip(a.iter().rev()).all(|(p, q)| {
+                (p.x - q.x).abs() <= tolerance && (p.y + q.y).abs() <= tolerance && (p.z - q.z).abs() <= tolerance
+            })
+        };
+        self.wakes.iter().all(|w| w.is_symmetric(tolerance))
+            && self.rings.iter().zip(&self.offsets).all(|(rings, offset)| {
+                rings.corners.chunks(rings.spanwise + 1).all(mirrored)
+                    && self.gamma[*offset..offset + rings.len()]
+                        .chunks(rings.spanwise)
+                        .all(|row| row.iter().zip(row.iter().rev()).all(|(a, b)| (a - b).abs() <= 1e-12 * largest))
+            })
+    }
+
+    /// The vertices of the free wakes' rows behind the newest, in order: the points a step moves
+    /// with the local flow.
+    fn free_vertices(&self) -> Vec<Vector3<f64>> {
+        self.wakes.iter().flat_map(|w| w.rows.iter().skip(1).flatten().copied()).collect()
+    }
+
+    /// The velocity every ring at its present strength induces at the free wake's vertices behind
+    /// its newest row ([`Self::free_vertices`]): by the wake's tree where one is set, the
+    /// vertices as a tree of their own.
+    fn free_wake_flow(&self, core2: f64) -> Vec<Vector3<f64>> {
+        // The surfaces and the near wake in a tree of their own; the far wake's tree is the step's.
+        let sheet = self.near_sheet(true);
+        let theta = self.options.roll_up_tree.or(self.options.wake_tree);
+        let field = |points: &[Vector3<f64>]| {
+            let mut v = match theta {
+                Some(theta) => SegmentTree::new(&sheet, theta).velocities_grouped(points, core2, theta),
+                None => sheet.velocities(points, core2),
+            };
+            if let Some(far) = &self.far {
+                for (v, u) in v.iter_mut().zip(far.velocities_grouped(points, core2, theta.unwrap_or(far.theta()))) {
+                    *v += u;
+                }
+            }
+            v
+        };
+        let targets = self.free_vertices();
+        if self.is_symmetric() {
+            // Each row runs from tip to tip: a vertex's mirror image is its row's reverse.
+            let mut partners = Vec::with_capacity(targets.len());
+            for wake in &self.wakes {
+                for row in wake.rows.iter().skip(1) {
+                    let (base, width) = (partners.len(), row.len());
+                    partners.extend((0..width).map(|j| (j < width - 1 - j).then_some(base + width - 1 - j)));
+                }
+            }
+            self.mirrored_by(&targets, &partners, field)
+        } else {
+            field(&targets)
+        }
+    }
+
+    /// A field symmetric about y = 0 at `targets`: it takes at a target's mirror image the mirror
+    /// image of its value there, so the targets on the left with a partner on the right are not
+    /// evaluated.
+    fn mirrored(
+        &self,
+        targets: &[Vector3<f64>],
+        field: impl Fn(&[Vector3<f64>]) -> Vec<Vector3<f64>>,
+    ) -> Vec<Vector3<f64>> {
+        self.mirrored_by(targets, &mirror_partners(targets, self.mirror_tolerance()), field)
+    }
+
+    /// [`Self::mirrored`] with each target's partner given.
+    fn mirrored_by(
+        &self,
+        targets: &[Vector3<f64>],
+        partners: &[Option<usize>],
+        field: impl Fn(&[Vector3<f64>]) -> Vec<Vector3<f64>>,
+    ) -> Vec<Vector3<f64>> {
+        let tolerance = self.mirror_tolerance();
         let evaluated: Vec<usize> = (0..targets.len()).filter(|&i| partners[i].is_none()).collect();
         let points: Vec<Vector3<f64>> = evaluated.iter().map(|&i| targets[i]).collect();
         let mut out = vec![Vector3::zeros(); targets.len()];
-        for (&i, v) in evaluated.iter().zip(field(&points)) {
+        for (&i, mut v) in evaluated.iter().zip(field(&points)) {
+            // On the plane of symmetry the field has no sideways part (an approximate sum's error
+            // would have one, and a free wake would drift off its symmetry).
+            if targets[i].y.abs() <= tolerance {
+                v.y = 0.0;
+            }
             out[i] = v;
         }
         for (i, partner) in partners.iter().enumerate() {
@@ -833,7 +993,11 @@ impl<M: Motion> UnsteadyLattice<M> {
             let rows = [wake.rows[0].as_slice(), wake.rows[1].as_slice()];
             near.add(&rows, |_, j| wake.strengths[0][j], &[0]);
         }
-        let mut velocity = near.velocities(force_points, core2);
+        let mut velocity = if self.is_symmetric() {
+            self.mirrored(force_points, |points| near.velocities(points, core2))
+        } else {
+            near.velocities(force_points, core2)
+        };
         match &self.cache {
             Some(cache) => {
                 let m = force_points.len();

@@ -62,7 +62,8 @@ impl Sheet {
     }
 
     /// The velocity the sheet induces at each target, with squared core radius `core2`; targets
-    /// go eight at a time through a branch-free kernel the compiler vectorises.
+    /// go eight at a time through a branch-free kernel the compiler vectorises, in the
+    /// processor's widest vectors.
     pub fn velocities(&self, targets: &[Vector3<f64>], core2: f64) -> Vec<Vector3<f64>> {
         // The nonzero segments, their strengths over 4π.
         let active: Vec<(u32, u32, f64)> =
@@ -73,44 +74,84 @@ impl Sheet {
                 let mut rel = vec![[[0.0; LANES]; 4]; self.vertices.len()];
                 let mut out = Vec::with_capacity(chunk.len());
                 for block in chunk.chunks(LANES) {
-                    for (slot, v) in rel.iter_mut().zip(&self.vertices) {
-                        for l in 0..LANES {
-                            let p = block[l.min(block.len() - 1)];
-                            let (x, y, z) = (p.x - v.x, p.y - v.y, p.z - v.z);
-                            let n = (x * x + y * y + z * z).sqrt();
-                            slot[0][l] = x;
-                            slot[1][l] = y;
-                            slot[2][l] = z;
-                            slot[3][l] = if n > 0.0 { 1.0 / n } else { 0.0 };
-                        }
-                    }
-                    let mut sum = [[0.0; LANES]; 3];
-                    for &(a, b, strength) in &active {
-                        let (p, q) = (&rel[a as usize], &rel[b as usize]);
-                        for l in 0..LANES {
-                            let (x1, y1, z1, i1) = (p[0][l], p[1][l], p[2][l], p[3][l]);
-                            let (x2, y2, z2, i2) = (q[0][l], q[1][l], q[2][l], q[3][l]);
-                            let (cx, cy, cz) = (y1 * z2 - z1 * y2, z1 * x2 - x1 * z2, x1 * y2 - y1 * x2);
-                            let (dx, dy, dz) = (x1 - x2, y1 - y2, z1 - z2);
-                            let denominator = cx * cx + cy * cy + cz * cz + core2 * (dx * dx + dy * dy + dz * dz);
-                            let dot = dx * (x1 * i1 - x2 * i2) + dy * (y1 * i1 - y2 * i2) + dz * (z1 * i1 - z2 * i2);
-                            // A target on the segment's line or at an end gets nothing from it.
-                            let k = if denominator > 0.0 && i1 > 0.0 && i2 > 0.0 {
-                                strength * dot / denominator
-                            } else {
-                                0.0
-                            };
-                            sum[0][l] += k * cx;
-                            sum[1][l] += k * cy;
-                            sum[2][l] += k * cz;
-                        }
-                    }
+                    let op = BlockOp { block, vertices: &self.vertices, active: &active, rel: &mut rel, core2 };
+                    let sum = pulp::Arch::new().dispatch(op);
                     out.extend((0..block.len()).map(|l| Vector3::new(sum[0][l], sum[1][l], sum[2][l])));
                 }
                 out
             })
             .collect()
     }
+}
+
+/// Up to [`LANES`] targets' velocities from a sheet's nonzero segments (strengths over 4π), as
+/// pulp's operation: compiled for the processor's widest vectors. `rel` is scratch, a slot per
+/// vertex.
+struct BlockOp<'a> {
+    block: &'a [Vector3<f64>],
+    vertices: &'a [Vector3<f64>],
+    active: &'a [(u32, u32, f64)],
+    rel: &'a mut [[[f64; LANES]; 4]],
+    core2: f64,
+}
+
+impl pulp::WithSimd for BlockOp<'_> {
+    type Output = [[f64; LANES]; 3];
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
+        block_lanes(self)
+    }
+}
+
+/// [`BlockOp`]'s body (no closures: a closure is compiled on its own, without the dispatch's
+/// features). Missing lanes repeat the last target.
+#[inline(always)]
+fn block_lanes(op: BlockOp<'_>) -> [[f64; LANES]; 3] {
+    let BlockOp { block, vertices, active, rel, core2 } = op;
+    for (slot, v) in rel.iter_mut().zip(vertices) {
+        for l in 0..LANES {
+            let p = block[l.min(block.len() - 1)];
+            let (x, y, z) = (p.x - v.x, p.y - v.y, p.z - v.z);
+            let n = (x * x + y * y + z * z).sqrt();
+            slot[0][l] = x;
+            slot[1][l] = y;
+            slot[2][l] = z;
+            slot[3][l] = if n > 0.0 { 1.0 / n } else { 0.0 };
+        }
+    }
+    let mut sum = [[0.0; LANES]; 3];
+    for &(a, b, strength) in active {
+        let (p, q) = (&rel[a as usize], &rel[b as usize]);
+        for l in 0..LANES {
+            let v = segment_lane(
+                [p[0][l], p[1][l], p[2][l]],
+                p[3][l],
+                [q[0][l], q[1][l], q[2][l]],
+                q[3][l],
+                core2,
+                strength,
+            );
+            sum[0][l] += v[0];
+            sum[1][l] += v[1];
+            sum[2][l] += v[2];
+        }
+    }
+    sum
+}
+
+/// A segment's velocity at a target from the target's positions relative to the segment's ends,
+/// `r1` and `r2`, their reciprocal lengths (zero for zero) and the strength over 4π: one lane of
+/// the kernels, branch-free (a target on the segment's line or at an end gets nothing).
+#[inline(always)]
+pub(super) fn segment_lane(r1: [f64; 3], i1: f64, r2: [f64; 3], i2: f64, core2: f64, strength: f64) -> [f64; 3] {
+    let ([x1, y1, z1], [x2, y2, z2]) = (r1, r2);
+    let (cx, cy, cz) = (y1 * z2 - z1 * y2, z1 * x2 - x1 * z2, x1 * y2 - y1 * x2);
+    let (dx, dy, dz) = (x1 - x2, y1 - y2, z1 - z2);
+    let denominator = cx * cx + cy * cy + cz * cz + core2 * (dx * dx + dy * dy + dz * dz);
+    let dot = dx * (x1 * i1 - x2 * i2) + dy * (y1 * i1 - y2 * i2) + dz * (z1 * i1 - z2 * i2);
+    let k = if denominator > 0.0 && i1 > 0.0 && i2 > 0.0 { strength * dot / denominator } else { 0.0 };
+    [k * cx, k * cy, k * cz]
 }
 
 /// The velocity of a unit ring with corners `c` (in turning order) at `p`.

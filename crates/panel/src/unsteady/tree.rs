@@ -15,8 +15,14 @@
 //! radius $s$ at distance $R$ falls as $(s/R)^2$. A node is taken whole where $s < \theta R$ (the
 //! opening angle θ, the one parameter of the error), otherwise opened; a leaf's segments are
 //! evaluated exactly, with the core.
+//!
+//! Many targets at once (a free wake's own vertices) go into a tree of their own, and the two trees
+//! are walked together ([`SegmentTree::velocities_grouped`]): a source node is taken whole for a
+//! whole target node where the sum of their radii is below θ times their distance, its field and
+//! that field's gradient at the target node's centre handed down the node's subtree as a
+//! first-order expansion.
 
-use super::sheet::Sheet;
+use super::sheet::{segment_lane, Sheet};
 use crate::biot_savart::{reciprocal, segment_relative};
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
@@ -28,7 +34,7 @@ const LEAF: usize = 8;
 const FOUR_PI_INV: f64 = 0.25 / std::f64::consts::PI;
 
 /// One node: its bounding sphere, its expansion, and its children or (a leaf) its segments.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 struct Node {
     low: Vector3<f64>,
     high: Vector3<f64>,
@@ -48,7 +54,27 @@ type Segment = (Vector3<f64>, Vector3<f64>, f64);
 pub(crate) struct SegmentTree {
     segments: Vec<Segment>,
     nodes: Vec<Node>,
+    /// What the traversal reads of every node, packed: the expansions are read only where a node
+    /// is taken whole.
+    hot: Vec<Hot>,
     theta: f64,
+}
+
+/// A grouped walk's squared core and opening angle.
+#[derive(Debug, Clone, Copy)]
+struct Walk {
+    core2: f64,
+    theta: f64,
+}
+
+/// A node's sphere and its children, or (`leaf`) its segments' range.
+#[derive(Debug, Clone, Copy)]
+struct Hot {
+    centre: [f64; 3],
+    radius: f64,
+    first: u32,
+    second: u32,
+    leaf: bool,
 }
 
 /// Nodes with more segments than this build their two halves side by side.
@@ -59,19 +85,42 @@ impl SegmentTree {
     /// the tree's shape then follows the geometry alone, not which differences of strengths
     /// round to exactly zero.
     pub(crate) fn new(sheet: &Sheet, theta: f64) -> Self {
-        let all: Vec<Segment> = sheet
-            .segments
-            .iter()
-            .map(|&(a, b, g)| (sheet.vertices[a as usize], sheet.vertices[b as usize], g))
+        let v = &sheet.vertices;
+        let mid: Vec<Vector3<f64>> =
+            sheet.segments.par_iter().map(|&(a, b, _)| (v[a as usize] + v[b as usize]) / 2.0).collect();
+        let segments: Vec<Segment> = morton_order(&mid)
+            .par_iter()
+            .map(|&k| {
+                let (a, b, g) = sheet.segments[k as usize];
+                (v[a as usize], v[b as usize], g)
+            })
             .collect();
-        let mid: Vec<Vector3<f64>> = all.iter().map(|(a, b, _)| (a + b) / 2.0).collect();
-        let mut order = morton_order(&mid);
-        let nodes = if all.is_empty() { Vec::new() } else { build(&all, &mid, &mut order, 0) };
-        let segments = order.iter().map(|&k| all[k as usize]).collect();
-        Self { segments, nodes, theta }
+        let mut nodes =
+            vec![Node::default(); if segments.is_empty() { 0 } else { subtree_nodes(segments.len(), LEAF) }];
+        if !segments.is_empty() {
+            build(&segments, 0, LEAF, 0, &mut nodes);
+        }
+        let hot = nodes
+            .par_iter()
+            .map(|n| {
+                let (first, second, leaf) = match n.children {
+                    Some([a, b]) => (a as u32, b as u32, false),
+                    None => (n.segments.start as u32, n.segments.end as u32, true),
+                };
+                Hot { centre: [n.centre.x, n.centre.y, n.centre.z], radius: n.radius, first, second, leaf }
+            })
+            .collect();
+        Self { segments, nodes, hot, theta }
     }
 
-    /// The velocity the segments induce at each of `targets` (the core's square `core2`).
+    /// The opening angle [`Self::velocities`] walks the tree with.
+    pub(crate) fn theta(&self) -> f64 {
+        self.theta
+    }
+
+    /// The velocity the segments induce at each of `targets` (the core's square `core2`), each
+    /// target walking the tree on its own: a node is taken whole where its radius is below θ times
+    /// its distance to the target.
     pub(crate) fn velocities(&self, targets: &[Vector3<f64>], core2: f64) -> Vec<Vector3<f64>> {
         targets.par_iter().map(|p| self.velocity(p, core2)).collect()
     }
@@ -102,51 +151,133 @@ impl SegmentTree {
         }
         v
     }
-}
 
-/// The subtree of the segments `order` (indices into `all`, whose midpoints are `mid`), which
-/// start at `start` in the tree's order: its nodes, root first (children's indices relative to
-/// the root). `order` is left in the tree's order. Large nodes build their halves side by side.
-fn build(all: &[Segment], mid: &[Vector3<f64>], order: &mut [u32], start: usize) -> Vec<Node> {
-    let n = order.len();
-    if n <= PARALLEL_BUILD {
-        let mut nodes = Vec::with_capacity(2 * n / LEAF + 1);
-        build_into(all, mid, order, start, &mut nodes);
-        return nodes;
-    }
-    let middle = n / 2;
-    let (left, right) = order.split_at_mut(middle);
-    let (a, b) = rayon::join(|| build(all, mid, left, start), || build(all, mid, right, start + middle));
-    let (first, second) = (1, 1 + a.len());
-    let mut nodes = Vec::with_capacity(1 + a.len() + b.len());
-    nodes.push(parent(&a[0], &b[0], [first, second], start..start + n));
-    let shift = |by: usize| {
-        move |mut node: Node| {
-            node.children = node.children.map(|[x, y]| [x + by, y + by]);
-            node
+    /// [`Self::velocities`] at many targets at once, as a tree of their own: a target node and a
+    /// source node interact whole where the sum of their radii is below θ times the distance of
+    /// their centres, the source's field expanded to first order about the target node's centre
+    /// (its error falls as θ² from both sides). For targets by the ten thousand, such as a free
+    /// wake's own vertices: the walk is shared by a node's targets, and its near field goes four
+    /// targets at a time through a kernel in the processor's widest vectors.
+    pub(crate) fn velocities_grouped(&self, targets: &[Vector3<f64>], core2: f64, theta: f64) -> Vec<Vector3<f64>> {
+        let mut out = vec![Vector3::zeros(); targets.len()];
+        if self.nodes.is_empty() || targets.is_empty() {
+            return out;
         }
-    };
-    nodes.extend(a.into_iter().map(shift(first)));
-    nodes.extend(b.into_iter().map(shift(second)));
-    nodes
+        let points = PointTree::new(targets);
+        let mut sorted = vec![Vector3::zeros(); targets.len()];
+        let local = Local { centre: points.nodes[0].centre, value: Vector3::zeros(), gradient: Matrix3::zeros() };
+        self.descend(&points, 0, vec![0], local, &mut sorted, Walk { core2, theta });
+        for (&k, v) in points.order.iter().zip(sorted) {
+            out[k as usize] = v;
+        }
+        out
+    }
+
+    /// The velocity at the targets of target node `t` (into `out`, the node's targets in the
+    /// point tree's order) of the source nodes `candidates` and of `local`, the expansion about
+    /// the node's parent of every source node taken whole further up.
+    fn descend(
+        &self,
+        points: &PointTree,
+        t: usize,
+        candidates: Vec<u32>,
+        local: Local,
+        out: &mut [Vector3<f64>],
+        walk: Walk,
+    ) {
+        let Walk { core2, theta } = walk;
+        let node = &points.nodes[t];
+        let mut local = local.moved_to(node.centre);
+        let (mut deeper, mut direct) = (Vec::new(), Vec::new());
+        let mut stack = candidates;
+        while let Some(s) = stack.pop() {
+            let source = &self.hot[s as usize];
+            let r = node.centre - Vector3::from(source.centre);
+            let distance = r.norm();
+            if node.radius + source.radius < theta * distance {
+                let far = &self.nodes[s as usize];
+                let (value, gradient) = far_field_and_gradient(&r, distance, &far.element, &far.first);
+                local.value += value;
+                local.gradient += gradient;
+                continue;
+            }
+            match (source.leaf, node.children.is_some()) {
+                // Both leaves: segment by segment.
+                (true, false) => direct.push(source.first as usize..source.second as usize),
+                // The target node is the larger (or the source a leaf): its children look again.
+                (true, true) => deeper.push(s),
+                (false, true) if node.radius > source.radius => deeper.push(s),
+                (false, _) => stack.extend([source.first, source.second]),
+            }
+        }
+        match node.children {
+            Some([a, b]) => {
+                let split = points.nodes[a].targets.len();
+                let (left, right) = out.split_at_mut(split);
+                let again = deeper.clone();
+                if node.targets.len() > PARALLEL_TARGETS {
+                    rayon::join(
+                        || self.descend(points, a, again, local, left, walk),
+                        || self.descend(points, b, deeper, local, right, walk),
+                    );
+                } else {
+                    self.descend(points, a, again, local, left, walk);
+                    self.descend(points, b, deeper, local, right, walk);
+                }
+            }
+            None => {
+                let mut targets = [Vector3::zeros(); TARGET_LEAF];
+                for (p, &k) in targets.iter_mut().zip(&points.order[node.targets.clone()]) {
+                    *p = points.points[k as usize];
+                }
+                let targets = &targets[..node.targets.len()];
+                let near =
+                    pulp::Arch::new().dispatch(LeafOp { targets, segments: &self.segments, direct: &direct, core2 });
+                for (l, v) in out.iter_mut().enumerate() {
+                    let p = targets[l];
+                    *v = local.value
+                        + local.gradient * (p - local.centre)
+                        + Vector3::new(near[0][l], near[1][l], near[2][l]);
+                }
+            }
+        }
+    }
 }
 
-/// [`build`] into `nodes`, sequentially; returns the subtree's root index.
-fn build_into(all: &[Segment], mid: &[Vector3<f64>], order: &mut [u32], start: usize, nodes: &mut Vec<Node>) -> usize {
-    let n = order.len();
-    let index = nodes.len();
-    if n <= LEAF {
-        nodes.push(leaf(all, mid, order, start));
-        return index;
+/// The nodes of a subtree of `n` segments, leaves of at most `leaf`.
+fn subtree_nodes(n: usize, leaf: usize) -> usize {
+    if n <= leaf {
+        1
+    } else {
+        1 + subtree_nodes(n / 2, leaf) + subtree_nodes(n - n / 2, leaf)
+    }
+}
+
+/// The subtree of `segments` (in the tree's order, the first at `start` of the whole) into
+/// `nodes` (exactly [`subtree_nodes`] of them, the first at index `base` of the tree), root first
+/// and each left subtree before its right. Large nodes build their halves side by side, into their
+/// own parts of `nodes`.
+fn build(segments: &[Segment], start: usize, leaf_size: usize, base: usize, nodes: &mut [Node]) {
+    let n = segments.len();
+    if n <= leaf_size {
+        nodes[0] = leaf(segments, start);
+        return;
     }
     let middle = n / 2;
-    let (left, right) = order.split_at_mut(middle);
-    // A placeholder, replaced once the children exist.
-    nodes.push(leaf(all, mid, &[], start));
-    let a = build_into(all, mid, left, start, nodes);
-    let b = build_into(all, mid, right, start + middle, nodes);
-    nodes[index] = parent(&nodes[a], &nodes[b], [a, b], start..start + n);
-    index
+    let (left, right) = segments.split_at(middle);
+    let (head, rest) = nodes.split_at_mut(1);
+    let (a, b) = rest.split_at_mut(subtree_nodes(middle, leaf_size));
+    let children = [base + 1, base + 1 + a.len()];
+    if n > PARALLEL_BUILD {
+        rayon::join(
+            || build(left, start, leaf_size, children[0], a),
+            || build(right, start + middle, leaf_size, children[1], b),
+        );
+    } else {
+        build(left, start, leaf_size, children[0], a);
+        build(right, start + middle, leaf_size, children[1], b);
+    }
+    head[0] = parent(&a[0], &b[0], children, start..start + n);
 }
 
 /// The indices of `points` along their Morton (Z-order) curve, on one scale for every axis (the
@@ -169,7 +300,7 @@ fn morton_order(points: &[Vector3<f64>]) -> Vec<u32> {
         (x | (x << 2)) & 0x2492_4924_9249
     };
     let mut keyed: Vec<(u64, u32)> = points
-        .iter()
+        .par_iter()
         .enumerate()
         .map(|(k, p)| {
             let q = (p - low) * scale;
@@ -178,27 +309,25 @@ fn morton_order(points: &[Vector3<f64>]) -> Vec<u32> {
         })
         .collect();
     keyed.par_sort_unstable();
-    keyed.into_iter().map(|(_, k)| k).collect()
+    keyed.into_par_iter().map(|(_, k)| k).collect()
 }
 
-/// A leaf of the segments `order`.
-fn leaf(all: &[Segment], mid: &[Vector3<f64>], order: &[u32], start: usize) -> Node {
+/// A leaf of `segments`, the first at `start` in the tree's order.
+fn leaf(segments: &[Segment], start: usize) -> Node {
     let (mut low, mut high) = (Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY));
-    for &k in order {
-        let (a, b, _) = &all[k as usize];
+    for (a, b, _) in segments {
         low = low.inf(a).inf(b);
         high = high.sup(a).sup(b);
     }
     let centre = (low + high) / 2.0;
     let (mut element, mut first) = (Vector3::zeros(), Matrix3::zeros());
-    for &k in order {
-        let (a, b, g) = &all[k as usize];
+    for (a, b, g) in segments {
         let alpha = (b - a) * *g;
         element += alpha;
-        first += alpha * (mid[k as usize] - centre).transpose();
+        first += alpha * ((a + b) / 2.0 - centre).transpose();
     }
     let radius = (high - low).norm() / 2.0;
-    Node { low, high, centre, radius, element, first, children: None, segments: start..start + order.len() }
+    Node { low, high, centre, radius, element, first, children: None, segments: start..start + segments.len() }
 }
 
 /// The node over two children: their box, their elements, and their first moments moved to its
@@ -221,16 +350,159 @@ fn parent(a: &Node, b: &Node, children: [usize; 2], segments: std::ops::Range<us
 }
 
 /// The velocity at `r` (from the node's centre, `distance` its length) of vortex elements of sum
-/// `a` and first moment `t` about the centre.
+/// `a` and first moment `t` about the centre: with $\mathbf c = \mathbf A \times \mathbf R$,
+/// $\mathbf a = \operatorname{ax}(T)$ and $\mathbf w = (T\mathbf R) \times \mathbf R$,
+/// $\mathbf v = \frac{1}{4\pi}[(\mathbf c - \mathbf a)/R^3 + 3\mathbf w/R^5]$ (the expansion of the module
+/// docs, $\operatorname{ax}(TJ) = \mathbf a/R^3 - 3\mathbf w/R^5$).
+#[inline]
 fn far_field(r: &Vector3<f64>, distance: f64, a: &Vector3<f64>, t: &Matrix3<f64>) -> Vector3<f64> {
     let inv = 1.0 / distance;
     let inv3 = inv * inv * inv;
-    let f = r * inv3;
-    // J = ∂(R/R³)/∂R = I/R³ − 3 R Rᵀ/R⁵.
-    let j = Matrix3::identity() * inv3 - (r * r.transpose()) * (3.0 * inv3 * inv * inv);
-    let p = t * j;
-    let axial = Vector3::new(p[(1, 2)] - p[(2, 1)], p[(2, 0)] - p[(0, 2)], p[(0, 1)] - p[(1, 0)]);
-    FOUR_PI_INV * (a.cross(&f) - axial)
+    let w = (t * r).cross(r);
+    FOUR_PI_INV * ((a.cross(r) - axial(t)) * inv3 + w * (3.0 * inv3 * inv * inv))
+}
+
+/// [`far_field`] and its gradient $G_{ik} = \partial v_i/\partial r_k$:
+/// $4\pi G = [\mathbf A]_\times/R^3 + 3[(\mathbf a - \mathbf c)/R^5 - 5\mathbf w/R^7]\mathbf R^\mathsf T
+/// + 3([T\mathbf R]_\times - [\mathbf R]_\times T)/R^5$.
+fn far_field_and_gradient(
+    r: &Vector3<f64>,
+    distance: f64,
+    a: &Vector3<f64>,
+    t: &Matrix3<f64>,
+) -> (Vector3<f64>, Matrix3<f64>) {
+    let inv = 1.0 / distance;
+    let inv2 = inv * inv;
+    let inv3 = inv2 * inv;
+    let inv5 = inv3 * inv2;
+    let (c, ax, u) = (a.cross(r), axial(t), t * r);
+    let w = u.cross(r);
+    let value = FOUR_PI_INV * ((c - ax) * inv3 + w * (3.0 * inv5));
+    let radial = ((ax - c) * (3.0 * inv5) - w * (15.0 * inv5 * inv2)) * r.transpose();
+    let gradient = a.cross_matrix() * inv3 + radial + (u.cross_matrix() - r.cross_matrix() * t) * (3.0 * inv5);
+    (value, gradient * FOUR_PI_INV)
+}
+
+/// The axial vector of a matrix's antisymmetric part, twice over: $(P_{23} - P_{32}, P_{31} -
+/// P_{13}, P_{12} - P_{21})$.
+#[inline]
+fn axial(p: &Matrix3<f64>) -> Vector3<f64> {
+    Vector3::new(p[(1, 2)] - p[(2, 1)], p[(2, 0)] - p[(0, 2)], p[(0, 1)] - p[(1, 0)])
+}
+
+/// The velocity the source nodes taken whole induce about a target node's centre, to first order.
+#[derive(Debug, Clone, Copy)]
+struct Local {
+    centre: Vector3<f64>,
+    value: Vector3<f64>,
+    gradient: Matrix3<f64>,
+}
+
+impl Local {
+    /// The same expansion about `centre`.
+    fn moved_to(self, centre: Vector3<f64>) -> Self {
+        Self { centre, value: self.value + self.gradient * (centre - self.centre), gradient: self.gradient }
+    }
+}
+
+/// Targets in a leaf of the point tree: one pass of the near-field kernel.
+const TARGET_LEAF: usize = 4;
+
+/// The velocity the segments of the ranges `direct` induce at up to [`TARGET_LEAF`] targets, as
+/// pulp's operation: compiled for the processor's widest vectors.
+struct LeafOp<'a> {
+    targets: &'a [Vector3<f64>],
+    segments: &'a [Segment],
+    direct: &'a [std::ops::Range<usize>],
+    core2: f64,
+}
+
+impl pulp::WithSimd for LeafOp<'_> {
+    type Output = [[f64; TARGET_LEAF]; 3];
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
+        leaf_lanes(self)
+    }
+}
+
+/// [`LeafOp`]'s body: the targets in lanes, one segment at a time (no closures: a closure is
+/// compiled on its own, without the dispatch's features). Missing lanes repeat the last target.
+#[inline(always)]
+fn leaf_lanes(op: LeafOp<'_>) -> [[f64; TARGET_LEAF]; 3] {
+    let LeafOp { targets, segments, direct, core2 } = op;
+    let mut p = [[0.0; TARGET_LEAF]; 3];
+    for l in 0..TARGET_LEAF {
+        let t = targets[l.min(targets.len() - 1)];
+        (p[0][l], p[1][l], p[2][l]) = (t.x, t.y, t.z);
+    }
+    let mut sum = [[0.0; TARGET_LEAF]; 3];
+    for range in direct {
+        for (a, b, g) in &segments[range.clone()] {
+            let g = g * FOUR_PI_INV;
+            for l in 0..TARGET_LEAF {
+                let r1 = [p[0][l] - a.x, p[1][l] - a.y, p[2][l] - a.z];
+                let r2 = [p[0][l] - b.x, p[1][l] - b.y, p[2][l] - b.z];
+                let n1 = (r1[0] * r1[0] + r1[1] * r1[1] + r1[2] * r1[2]).sqrt();
+                let n2 = (r2[0] * r2[0] + r2[1] * r2[1] + r2[2] * r2[2]).sqrt();
+                let (i1, i2) = (if n1 > 0.0 { 1.0 / n1 } else { 0.0 }, if n2 > 0.0 { 1.0 / n2 } else { 0.0 });
+                let v = segment_lane(r1, i1, r2, i2, core2, g);
+                sum[0][l] += v[0];
+                sum[1][l] += v[1];
+                sum[2][l] += v[2];
+            }
+        }
+    }
+    sum
+}
+
+/// Target nodes with more targets than this descend their two halves side by side.
+const PARALLEL_TARGETS: usize = 1024;
+
+/// A node of the targets' tree: its bounding sphere, its children, its targets in the tree's order.
+#[derive(Debug, Clone)]
+struct PointNode {
+    centre: Vector3<f64>,
+    radius: f64,
+    children: Option<[usize; 2]>,
+    targets: std::ops::Range<usize>,
+}
+
+/// The targets as a tree, halving their Morton order as the segments' tree does.
+#[derive(Debug, Clone)]
+struct PointTree {
+    points: Vec<Vector3<f64>>,
+    order: Vec<u32>,
+    nodes: Vec<PointNode>,
+}
+
+impl PointTree {
+    fn new(points: &[Vector3<f64>]) -> Self {
+        let order = morton_order(points);
+        let mut nodes = Vec::with_capacity(2 * points.len() / TARGET_LEAF + 1);
+        point_nodes(points, &order, 0, &mut nodes);
+        Self { points: points.to_vec(), order, nodes }
+    }
+}
+
+/// The nodes over `order[..]` (starting at `start` in the tree's order) into `nodes`, root first;
+/// returns the root's index.
+fn point_nodes(points: &[Vector3<f64>], order: &[u32], start: usize, nodes: &mut Vec<PointNode>) -> usize {
+    let (mut low, mut high) = (Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY));
+    for &k in order {
+        low = low.inf(&points[k as usize]);
+        high = high.sup(&points[k as usize]);
+    }
+    let index = nodes.len();
+    let targets = start..start + order.len();
+    nodes.push(PointNode { centre: (low + high) / 2.0, radius: (high - low).norm() / 2.0, children: None, targets });
+    if order.len() > TARGET_LEAF {
+        let middle = order.len() / 2;
+        let a = point_nodes(points, &order[..middle], start, nodes);
+        let b = point_nodes(points, &order[middle..], start + middle, nodes);
+        nodes[index].children = Some([a, b]);
+    }
+    index
 }
 
 #[cfg(test)]
@@ -264,6 +536,47 @@ mod tests {
         let r = p - (a + b) / 2.0;
         let far = far_field(&r, r.norm(), &((b - a) * 2.0), &Matrix3::zeros());
         assert!((far - exact).norm() < 1e-3 * exact.norm(), "{far} {exact}");
+    }
+
+    #[test]
+    fn grouped_targets_take_the_direct_sum_when_opened_and_close_when_not() {
+        // The sheet's own vertices (a free wake's targets) and points above it.
+        let sheet = sheet(60, 16);
+        let mut targets = sheet.vertices.clone();
+        targets.extend((0..200).map(|k| Vector3::new(0.1 * k as f64 - 1.0, 0.37 * (k % 11) as f64 - 2.0, 0.3)));
+        let exact = sheet.velocities(&targets, 1e-4);
+        let scale = exact.iter().fold(0.0f64, |m, v| m.max(v.norm()));
+        let error = |theta: f64| {
+            let tree = SegmentTree::new(&sheet, theta);
+            let grouped = tree.velocities_grouped(&targets, 1e-4, theta);
+            grouped.iter().zip(&exact).fold(0.0f64, |m, (a, b)| m.max((a - b).norm())) / scale
+        };
+        // Of the largest velocity; measured 9.4e-6, 1.1e-3, 6.2e-3, 2.6e-2 and 8.0e-2 at θ = 0.1,
+        // 0.3, 0.5, 0.7 and 1.
+        let e: Vec<f64> = [0.0, 0.1, 0.3, 0.5, 0.7, 1.0].iter().map(|&t| error(t)).collect();
+        assert!(e[0] < 1e-13, "{e:?}");
+        assert!(e.windows(2).all(|w| w[0] <= w[1]), "{e:?}");
+        assert!(e[1] < 3e-5 && e[2] < 3e-3 && e[3] < 1.5e-2 && e[4] < 6e-2 && e[5] < 0.2, "{e:?}");
+    }
+
+    #[test]
+    fn the_far_fields_gradient_is_its_derivative() {
+        let a = Vector3::new(0.3, -1.1, 0.4);
+        let t = Matrix3::new(0.2, -0.5, 0.1, 0.7, 0.05, -0.3, -0.2, 0.4, 0.6);
+        let r = Vector3::new(1.7, -0.9, 2.2);
+        let (_, gradient) = far_field_and_gradient(&r, r.norm(), &a, &t);
+        let h = 1e-6;
+        for k in 0..3 {
+            let step = Vector3::ith(k, h);
+            let (plus, minus) =
+                (far_field(&(r + step), (r + step).norm(), &a, &t), far_field(&(r - step), (r - step).norm(), &a, &t));
+            let column = (plus - minus) / (2.0 * h);
+            assert!(
+                (gradient.column(k) - column).norm() < 1e-8 * gradient.norm(),
+                "{k}: {} {column}",
+                gradient.column(k)
+            );
+        }
     }
 
     #[test]
