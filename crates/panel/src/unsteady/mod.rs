@@ -64,9 +64,10 @@ use sheet::{ring_velocity, Sheet};
 use std::collections::VecDeque;
 use tree::SegmentTree;
 
-/// Where the vorticity shed over the last step sits: this share of the step's travel behind the
-/// surface's trailing edge (Katz & Plotkin, §13.7–13.8: 0.2–0.3 of $V_\infty\Delta t$ for the
-/// latest shed vortex). It is the lumped-vortex rule carried into the wake: each step's shed
+/// Where the vorticity shed over the last step sits: this share of the step's travel at the
+/// freestream behind the surface's trailing edge (Katz & Plotkin, §13.7–13.8: 0.2–0.3 of
+/// $V_\infty\Delta t$ for the latest shed vortex), for a free wake as for a prescribed one (the
+/// local flow moves it from the next step on). It is the lumped-vortex rule carried into the wake: each step's shed
 /// sheet, $V_\infty\Delta t$ long, is a vortex at its quarter point, as each panel's bound sheet is
 /// a vortex at the panel's quarter chord. Measured from the rings' trailing edge instead (a
 /// quarter of the last panel further aft), the wake sat too close to its own shedding by that
@@ -111,8 +112,9 @@ pub struct UvlmOptions {
     /// The wake's far field by a Barnes–Hut tree opened at this angle θ, 0 to 1 (a cluster of the
     /// wake's net vortex segments of radius s at distance R acts as its vortex elements' sum and
     /// first moment where s < θR; the error falls as θ²; θ = 0 is the direct sum); `None` sums
-    /// every segment directly. Applies to the old wake's velocity at moving surfaces (a prescribed
-    /// wake kept whole goes into tree blocks carried with the flow; otherwise the newest 32 rows
+    /// every segment directly. Applies to the old wake's velocity at the surfaces (a prescribed
+    /// wake behind still surfaces stores its influences instead; one kept whole behind moving
+    /// surfaces goes into tree blocks carried with the flow; otherwise the newest 8 rows
     /// are summed directly and the older go into one tree) and, for a free wake without
     /// [`UvlmOptions::roll_up_tree`], to every ring's velocity at the wake's vertices.
     pub wake_tree: Option<f64>,
