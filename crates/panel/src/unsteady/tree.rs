@@ -178,7 +178,7 @@ impl SegmentTree {
     /// the node's parent of every source node taken whole further up.
     fn descend(
         &self,
-        points: &PointTree,
+        points: &PointTree<'_>,
         t: usize,
         candidates: Vec<u32>,
         local: Local,
@@ -470,18 +470,18 @@ struct PointNode {
 
 /// The targets as a tree, halving their Morton order as the segments' tree does.
 #[derive(Debug, Clone)]
-struct PointTree {
-    points: Vec<Vector3<f64>>,
+struct PointTree<'a> {
+    points: &'a [Vector3<f64>],
     order: Vec<u32>,
     nodes: Vec<PointNode>,
 }
 
-impl PointTree {
-    fn new(points: &[Vector3<f64>]) -> Self {
+impl<'a> PointTree<'a> {
+    fn new(points: &'a [Vector3<f64>]) -> Self {
         let order = morton_order(points);
         let mut nodes = Vec::with_capacity(2 * points.len() / TARGET_LEAF + 1);
         point_nodes(points, &order, 0, &mut nodes);
-        Self { points: points.to_vec(), order, nodes }
+        Self { points, order, nodes }
     }
 }
 
