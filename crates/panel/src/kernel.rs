@@ -70,16 +70,17 @@ const FOUR_PI_INV: f64 = 0.25 / PI;
 pub(crate) type Cores = [f64; LANES];
 
 /// `out += v` of the unit segment from `a` to `b` (Katz & Plotkin Eq. 10.115 with a core in the
-/// denominator, $|\mathbf r_1\times\mathbf r_2|^2 + r_c^2 |\mathbf r_0|^2$); with `soft`, the end distances are
-/// also softened to $\sqrt{r^2 + r_c^2}$, as AVL's bound segments are; with `tolerance2`, sets `hit[i]`
-/// for targets on the segment.
+/// denominator, $|\mathbf r_1\times\mathbf r_2|^2 + r_c^2 |\mathbf r_0|^2$); with `soft`, each lane's end
+/// distances are also softened to $\sqrt{r^2 + r_s^2}$ by its own $r_s^2$ (zero leaves a lane's
+/// distances exactly as they are), as AVL's bound segments are; with `tolerance2`, sets `hit[i]` for
+/// targets on the segment.
 #[inline(always)]
 fn add_segment(
     out: &mut Wide,
     a: &End,
     b: &End,
     core2: &Cores,
-    soft: bool,
+    soft: Option<&Cores>,
     tolerance2: Option<(f64, &mut [bool; LANES])>,
 ) {
     let (r1, r2) = (&a.r, &b.r);
@@ -92,9 +93,9 @@ fn add_segment(
         let length2 = x0 * x0 + y0 * y0 + z0 * z0;
         let denominator = cross2 + core2[i] * length2;
         let (mut i1, mut i2) = (a.inv[i], b.inv[i]);
-        if soft {
-            i1 /= (1.0 + core2[i] * i1 * i1).sqrt();
-            i2 /= (1.0 + core2[i] * i2 * i2).sqrt();
+        if let Some(soft2) = soft {
+            i1 /= (1.0 + soft2[i] * i1 * i1).sqrt();
+            i2 /= (1.0 + soft2[i] * i2 * i2).sqrt();
         }
         let projection = x0 * (x1 * i1 - x2 * i2) + y0 * (y1 * i1 - y2 * i2) + z0 * (z1 * i1 - z2 * i2);
         let valid = denominator > 0.0 && i1 != 0.0 && i2 != 0.0;
@@ -149,13 +150,13 @@ pub(crate) struct StripShape<'a> {
 /// segments; on a straight strip with a wake each leg is one semi-infinite line from its bound end
 /// (the same velocity: the chained legs along x telescope), and the edges' distances are shared by
 /// every row. `core2` holds each target's squared core radius for this strip; with `soft`, the
-/// bound segments soften their end distances by it (see [`add_segment`]). With `tolerance`,
+/// bound segments soften their end distances by each lane's radius there (see [`add_segment`]). With `tolerance`,
 /// returns the first (row, lane) whose target lies on a bound segment.
 pub(crate) fn strip(
     shape: StripShape<'_>,
     targets: &Wide,
     core2: &Cores,
-    soft: bool,
+    soft: Option<&Cores>,
     scratch: &mut Scratch,
     tolerance: Option<f64>,
 ) -> Option<(usize, usize)> {
@@ -170,7 +171,7 @@ struct StripOp<'a, 's> {
     shape: StripShape<'a>,
     targets: &'a Wide,
     core2: &'a Cores,
-    soft: bool,
+    soft: Option<&'a Cores>,
     scratch: &'s mut Scratch,
     tolerance: Option<f64>,
 }
@@ -226,8 +227,8 @@ fn strip_lanes(op: StripOp<'_, '_>) -> Option<(usize, usize)> {
     }
     for k in (0..n).rev() {
         let ([l0, r0], [l1, r1]) = (&ends[k], &ends[k + 1]);
-        add_segment(&mut trailing, r0, r1, core2, false, None);
-        add_segment(&mut trailing, l1, l0, core2, false, None);
+        add_segment(&mut trailing, r0, r1, core2, None, None);
+        add_segment(&mut trailing, l1, l0, core2, None, None);
         let mut v = trailing;
         add_bound(&mut v, l0, r0, core2, soft, tolerance, k, &mut hit);
         out[k] = v;
@@ -244,7 +245,7 @@ fn add_bound(
     l0: &End,
     r0: &End,
     core2: &Cores,
-    soft: bool,
+    soft: Option<&Cores>,
     tolerance: Option<f64>,
     k: usize,
     hit: &mut Option<(usize, usize)>,
@@ -334,9 +335,36 @@ impl pulp::WithSimd for TableProducts<'_> {
     }
 }
 
-/// `acc += v · k` for accumulating weighted velocities.
-pub(crate) fn accumulate(acc: &mut Wide, v: &Wide, k: f64) {
-    acc.add_scaled(v, k);
+/// `sums[c] += Σ_k out[k] · weights[k · w + c]` over a strip's rows `k`, with `w = sums.len()`:
+/// the velocities of [`strip`] weighted by each column of strengths (a row's `w` strengths
+/// contiguous), through pulp's dispatch as the kernel is.
+pub(crate) fn accumulate_rows(sums: &mut [Wide], out: &[Wide], weights: &[f64]) {
+    pulp::Arch::new().dispatch(Accumulate { sums, out, weights })
+}
+
+/// [`accumulate_rows`]'s arguments as pulp's operation.
+struct Accumulate<'a> {
+    sums: &'a mut [Wide],
+    out: &'a [Wide],
+    weights: &'a [f64],
+}
+
+impl pulp::WithSimd for Accumulate<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) {
+        let Self { sums, out, weights } = self;
+        let w = sums.len();
+        if w == 0 {
+            return;
+        }
+        for (v, row) in out.iter().zip(weights.chunks_exact(w)) {
+            for (sum, &k) in sums.iter_mut().zip(row) {
+                sum.add_scaled(v, k);
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -361,6 +389,9 @@ mod tests {
         {
             let shape = StripShape { left: &left, right: &right, wake, straight };
             let cores = [core * core; LANES];
+            // Softened in every other lane.
+            let soft2: Cores = std::array::from_fn(|i| if i % 2 == 0 { 0.0 } else { cores[i] });
+            let soft = soft.then_some(&soft2);
             let (mut a, mut b) = (Scratch::default(), Scratch::default());
             let hit_a = strip(shape, &targets, &cores, soft, &mut a, Some(1e-9));
             let baseline =
@@ -384,7 +415,8 @@ mod tests {
         let core = 1e-3;
         let mut scratch = Scratch::default();
         let shape = StripShape { left: &left, right: &right, wake: true, straight: false };
-        strip(shape, &Wide::gather(&points), &[core * core; LANES], true, &mut scratch, None);
+        let cores = [core * core; LANES];
+        strip(shape, &Wide::gather(&points), &cores, Some(&cores), &mut scratch, None);
         let out = &scratch.out;
         for (lane, p) in points.iter().enumerate() {
             for k in 0..2 {
@@ -402,10 +434,10 @@ mod tests {
         let straight_r = [Vector3::new(0.2, 0.5, 0.07), Vector3::new(0.45, 0.5, 0.07), Vector3::new(1.1, 0.5, 0.07)];
         let wide = Wide::gather(&points);
         let (mut a, mut b) = (Scratch::default(), Scratch::default());
-        for soft in [false, true] {
+        for soft in [None, Some(&cores)] {
             let chained = StripShape { left: &straight_l, right: &straight_r, wake: true, straight: false };
-            strip(chained, &wide, &[core * core; LANES], soft, &mut a, None);
-            strip(StripShape { straight: true, ..chained }, &wide, &[core * core; LANES], soft, &mut b, None);
+            strip(chained, &wide, &cores, soft, &mut a, None);
+            strip(StripShape { straight: true, ..chained }, &wide, &cores, soft, &mut b, None);
             for (va, vb) in a.out.iter().zip(&b.out) {
                 for lane in 0..points.len() {
                     assert_relative_eq!(va.lane(lane), vb.lane(lane), epsilon = 1e-13);
@@ -414,9 +446,6 @@ mod tests {
         }
         // A target on a bound segment is reported.
         let on = [0.5 * (left[1] + right[1])];
-        assert_eq!(
-            strip(shape, &Wide::gather(&on), &[core * core; LANES], true, &mut scratch, Some(1e-9)),
-            Some((1, 0))
-        );
+        assert_eq!(strip(shape, &Wide::gather(&on), &cores, Some(&cores), &mut scratch, Some(1e-9)), Some((1, 0)));
     }
 }

@@ -20,10 +20,10 @@ pub const DEFAULT_MEMORY_LIMIT: u64 = 4 << 30;
 /// double; smaller ones in double (below it the f32 LU saves little and refinement costs more).
 pub const MIXED_PRECISION_FROM: usize = 400;
 
-/// Refinement stops when every column's correction is below this fraction of the column: each step
-/// divides the error by at least two (or refinement is abandoned), so what is left is below the
-/// last correction, here far below the 1e-10 the solvers promise; in practice the second
-/// correction is about 1e-12 and what follows it rounding (1e-14).
+/// Refinement stops when what is left of every column's error is below this fraction of the
+/// column: the last correction itself, or that correction times the steps' measured contraction
+/// ρ/(1 − ρ) (each step divides the error by at least two, or refinement is abandoned); far below
+/// the 1e-10 the solvers promise.
 const REFINED: f64 = 1e-12;
 
 /// At most this many refinement steps before falling back to the f64 LU.
@@ -212,6 +212,14 @@ fn refine(matrix: &Mat<f64>, single: &PartialPivLu<f32>, rhs: &mut Mat<f64>) -> 
         }
         if !worst.is_finite() || worst > 0.5 * last {
             return false;
+        }
+        // The steps contract the error by ρ = worst / last (at most ½ here), so what is left after
+        // this correction is below ρ/(1 − ρ) of it: done when that is below the target (typically
+        // after the second step, whose correction is ~1e-10 with ρ ~ 1e-5).
+        let rho = worst / last;
+        if last.is_finite() && worst * rho / (1.0 - rho) <= REFINED {
+            rhs.copy_from(&x);
+            return true;
         }
         last = worst;
     }

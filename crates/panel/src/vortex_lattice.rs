@@ -39,6 +39,7 @@ use crate::kernel::{self, Scratch, Wide, LANES};
 use crate::linear::{check_memory, DenseLu, Precision, DEFAULT_MEMORY_LIMIT};
 use crate::loads::{trefftz_drag, trefftz_plane, Coefficients, Frame, Loads, StabilityDerivatives, TrefftzStrip};
 use crate::surface_motion::SurfaceMotion;
+use faer::prelude::ReborrowMut;
 use faer::Mat;
 use morph_geometry::axes::flip;
 use morph_geometry::{Lattice, Reference, SlenderBody};
@@ -236,8 +237,12 @@ impl Horseshoes {
     ) -> Option<(usize, usize)> {
         let cores = components.map(|c| if c == s.component { s.core2[0] } else { s.core2[1] });
         // AVL softens the bound segments' end distances by the core. Within a component the core
-        // is 10⁻⁴ of the vortex's span, so the softening changes no digit there and is skipped.
-        let soft = s.core2[1] > s.core2[0] && components.iter().any(|&c| c != s.component);
+        // is 10⁻⁴ of the vortex's span, and the softening (by 10⁻⁸ of the distance at a span's
+        // distance) is left out, lane by lane: a target's influence does not depend on which
+        // targets share its lanes, so a mirrored system's halves are the full system's exactly.
+        let different = s.core2[1] > s.core2[0] && components.iter().any(|&c| c != s.component);
+        let soft2 = components.map(|c| if c == s.component { 0.0 } else { s.core2[1] });
+        let soft = different.then_some(&soft2);
         // Every strip's horseshoes run to infinity; a strip without a wake (AVL's NOWAKE) instead
         // holds its total circulation to zero ([`Horseshoes::columns`]), so their legs cancel
         // beyond its trailing edge.
@@ -246,65 +251,88 @@ impl Horseshoes {
         kernel::strip(shape, targets, &cores, soft, scratch, tolerance)
     }
 
-    /// The influence matrix restricted to the control points `targets` (rows, in that order) and all
-    /// horseshoes (columns). Assembled in parallel over strips, each writing its own columns
-    /// contiguously, and checking that no control point lies on a bound segment.
-    fn columns(&self, lattice: &Lattice, tolerance: f64, targets: &[usize]) -> Result<Mat<f64>> {
-        let (m, n) = (targets.len(), lattice.len());
+    /// The rows of an influence block: the control points `targets` (in that order) as the kernel
+    /// sees them, and which of them hold a strip's total circulation instead of tangency.
+    fn rows(&self, lattice: &Lattice, targets: &[usize]) -> Rows {
         // In the stretched space the tangency condition reads v'·(S n) = (S v')·n.
         let stretch = self.stretch;
-        let points: Vec<Vector3<f64>> =
-            targets.iter().map(|&j| stretch.apply(&lattice.panels[j].control_point)).collect();
-        let normals: Vec<Vector3<f64>> = targets.iter().map(|&j| stretch.apply(&lattice.panels[j].normal)).collect();
-        let components: Vec<usize> = targets.iter().map(|&j| component_of(lattice, j)).collect();
-        let blocks: Vec<Result<(usize, usize, Vec<f64>)>> = self
-            .strips
-            .par_iter()
-            .map_init(Scratch::default, |scratch, s| {
-                let rows = s.left.len() - 1;
-                let mut block = vec![0.0; m * rows];
-                for start in (0..m).step_by(LANES) {
-                    let end = (start + LANES).min(m);
-                    let wide = Wide::gather(&points[start..end]);
-                    let lanes = gather_components(&components[start..end]);
-                    if let Some((k, lane)) = self.strip_wide(s, &wide, &lanes, scratch, Some(tolerance)) {
-                        if start + lane < end {
-                            return Err(PanelError::ControlPointOnSingularity {
-                                panel: targets[start + lane],
-                                other: s.first + k,
-                            });
-                        }
-                    }
-                    for (k, v) in scratch.out.iter().enumerate() {
-                        for (lane, a) in (start..end).enumerate() {
-                            block[k * m + a] = v.lane(lane).dot(&normals[a]);
-                        }
-                    }
+        let panel = |j: usize| &lattice.panels[j];
+        Rows {
+            targets: targets.to_vec(),
+            points: targets.iter().map(|&j| stretch.apply(&panel(j).control_point)).collect(),
+            normals: targets.iter().map(|&j| stretch.apply(&panel(j).normal)).collect(),
+            components: targets.iter().map(|&j| component_of(lattice, j)).collect(),
+            sums: targets.iter().map(|&j| self.without_equation(lattice, j)).collect(),
+        }
+    }
+
+    /// The influence of strip `strip`'s horseshoes on `rows`, column-major into `block` (a column a
+    /// horseshoe, a row a control point), checking that no control point lies on a bound segment.
+    fn strip_block(
+        &self,
+        strip: usize,
+        rows: &Rows,
+        tolerance: f64,
+        scratch: &mut Scratch,
+        block: &mut Vec<f64>,
+    ) -> Result<()> {
+        let s = &self.strips[strip];
+        let (m, count) = (rows.targets.len(), s.left.len() - 1);
+        block.clear();
+        block.resize(m * count, 0.0);
+        for start in (0..m).step_by(LANES) {
+            let end = (start + LANES).min(m);
+            let wide = Wide::gather(&rows.points[start..end]);
+            let lanes = gather_components(&rows.components[start..end]);
+            if let Some((k, lane)) = self.strip_wide(s, &wide, &lanes, scratch, Some(tolerance)) {
+                if start + lane < end {
+                    return Err(PanelError::ControlPointOnSingularity {
+                        panel: rows.targets[start + lane],
+                        other: s.first + k,
+                    });
                 }
-                Ok((s.first, rows, block))
-            })
-            .collect();
-        // Column i is row i - first of the strip's block (the strips cover the columns in order).
-        let blocks = blocks.into_iter().collect::<Result<Vec<_>>>()?;
-        let mut owner = vec![(0, 0); n];
-        for (b, (first, rows, _)) in blocks.iter().enumerate() {
-            for k in 0..*rows {
-                owner[first + k] = (b, k);
+            }
+            for (k, v) in scratch.out.iter().enumerate() {
+                for (lane, a) in (start..end).enumerate() {
+                    block[k * m + a] = v.lane(lane).dot(&rows.normals[a]);
+                }
             }
         }
-        let mut matrix = Mat::from_fn(m, n, |a, i| {
-            let (b, k) = owner[i];
-            blocks[b].2[k * m + a]
-        });
         // A strip that sheds no wake trades its trailing-edge tangency for a zero total
         // circulation (AVL's NOWAKE), so that its horseshoes' legs cancel beyond it.
-        for (a, &j) in targets.iter().enumerate() {
-            if let Some(strip) = self.without_equation(lattice, j) {
-                for i in 0..n {
-                    matrix[(a, i)] = if strip.contains(&i) { 1.0 } else { 0.0 };
+        for (a, sum) in rows.sums.iter().enumerate() {
+            if let Some(range) = sum {
+                for k in 0..count {
+                    block[k * m + a] = if range.contains(&(s.first + k)) { 1.0 } else { 0.0 };
                 }
             }
         }
+        Ok(())
+    }
+
+    /// The influence matrix restricted to the control points `targets` (rows, in that order) and all
+    /// horseshoes (columns). Assembled in parallel over strips, each writing its own columns.
+    fn columns(&self, lattice: &Lattice, tolerance: f64, targets: &[usize]) -> Result<Mat<f64>> {
+        let rows = self.rows(lattice, targets);
+        let mut matrix = Mat::zeros(targets.len(), lattice.len());
+        // The strips cover the columns in order.
+        let mut pieces = Vec::with_capacity(self.strips.len());
+        let mut rest = matrix.as_mut();
+        for s in &self.strips {
+            let (piece, tail) = rest.split_at_col_mut(s.left.len() - 1);
+            pieces.push(piece);
+            rest = tail;
+        }
+        pieces.into_par_iter().enumerate().try_for_each_init(
+            || (Scratch::default(), Vec::new()),
+            |(scratch, block), (strip, mut piece)| {
+                self.strip_block(strip, &rows, tolerance, scratch, block)?;
+                for (k, column) in block.chunks_exact(rows.targets.len().max(1)).enumerate() {
+                    contiguous(piece.rb_mut().col_mut(k)).copy_from_slice(column);
+                }
+                Ok::<(), PanelError>(())
+            },
+        )?;
         Ok(matrix)
     }
 
@@ -331,32 +359,100 @@ impl Horseshoes {
         let image: Vec<usize> = panels.iter().map(|p| p.mirror.expect("symmetric lattice")).collect();
         let right: Vec<usize> = (0..n).filter(|&i| image[i] != i && panels[i].control_point.y > 0.0).collect();
         let plane: Vec<usize> = (0..n).filter(|&i| image[i] == i).collect();
-        let (nr, np) = (right.len(), plane.len());
         let representatives: Vec<usize> = right.iter().chain(&plane).copied().collect();
-        let rows = self.columns(lattice, tolerance, &representatives)?;
-        // Column by column from the rows' contiguous columns: the pair's sum and difference.
-        let column = |j: usize| rows.col(j).try_as_col_major().expect("contiguous column").as_slice();
-        let (mut symmetric, mut antisymmetric) = (Mat::zeros(nr, nr), Mat::zeros(nr + np, nr + np));
-        for b in 0..nr + np {
-            let d = antisymmetric.col_mut(b).try_as_col_major_mut().expect("contiguous column").as_slice_mut();
-            if b >= nr {
-                d.copy_from_slice(column(plane[b - nr]));
-                continue;
-            }
-            let (p, q) = (column(right[b]), column(image[right[b]]));
-            for (d, (p, q)) in d.iter_mut().zip(p.iter().zip(q)) {
-                *d = p - q;
-            }
-            let s = symmetric.col_mut(b).try_as_col_major_mut().expect("contiguous column").as_slice_mut();
-            for (s, (p, q)) in s.iter_mut().zip(p.iter().zip(q)) {
-                *s = p + q;
-            }
-        }
+        let (symmetric, antisymmetric) = self.halves(lattice, tolerance, &representatives, &image, right.len())?;
         // The two halves factorise side by side: at half size one LU does not fill both cores.
         let (a, b) = rayon::join(|| lu(symmetric), || lu(antisymmetric));
         let (a, b) = (a?, b?);
         Ok(System::Mirror(Box::new(MirrorSystem { symmetric: a, antisymmetric: b, right, image, plane })))
     }
+
+    /// A symmetric lattice's two halves, assembled in parallel without the full rows: with $A$ the
+    /// influence on the `representatives` (the `nr` control points of the right half, then those
+    /// in the plane), the symmetric half's column $b$ is $A_{:nr,\,i} + A_{:nr,\,i'}$ for the
+    /// right panel $i$ and its image $i'$, and the antisymmetric half's is $A_{i} - A_{i'}$, or
+    /// $A_i$ for a panel in the plane.
+    fn halves(
+        &self,
+        lattice: &Lattice,
+        tolerance: f64,
+        representatives: &[usize],
+        image: &[usize],
+        nr: usize,
+    ) -> Result<(Mat<f64>, Mat<f64>)> {
+        let rows = self.rows(lattice, representatives);
+        let m = representatives.len();
+        let (mut symmetric, mut antisymmetric) = (Mat::zeros(nr, nr), Mat::zeros(m, m));
+        // Tasks of consecutive columns whose panels share a strip (a strip's panels are
+        // consecutive): their symmetric columns (none for the plane) and antisymmetric ones.
+        let mut tasks = Vec::new();
+        let (mut sym, mut anti) = (symmetric.as_mut(), antisymmetric.as_mut());
+        let mut b = 0;
+        while b < m {
+            let strip = lattice.panels[representatives[b]].strip;
+            let paired = b < nr;
+            let limit = if paired { nr } else { m };
+            let end = (b..limit).find(|&c| lattice.panels[representatives[c]].strip != strip).unwrap_or(limit);
+            let (a, rest) = anti.split_at_col_mut(end - b);
+            anti = rest;
+            let s = if paired {
+                let (s, rest) = sym.split_at_col_mut(end - b);
+                sym = rest;
+                Some(s)
+            } else {
+                None
+            };
+            tasks.push((b, strip, s, a));
+            b = end;
+        }
+        tasks.into_par_iter().try_for_each_init(
+            || (Scratch::default(), Vec::new(), Vec::new(), None),
+            |(scratch, block, images, held), (first, strip, mut sym, mut anti)| {
+                self.strip_block(strip, &rows, tolerance, scratch, block)?;
+                let own = self.strips[strip].first;
+                for c in 0..anti.ncols() {
+                    let i = representatives[first + c];
+                    let p = &block[(i - own) * m..(i - own + 1) * m];
+                    let a = contiguous(anti.rb_mut().col_mut(c));
+                    let Some(sym) = sym.as_mut() else {
+                        a.copy_from_slice(p);
+                        continue;
+                    };
+                    // The image's strip, evaluated once for its run of columns.
+                    let other = lattice.panels[image[i]].strip;
+                    if *held != Some(other) {
+                        self.strip_block(other, &rows, tolerance, scratch, images)?;
+                        *held = Some(other);
+                    }
+                    let k = image[i] - self.strips[other].first;
+                    let q = &images[k * m..(k + 1) * m];
+                    for (a, (p, q)) in a.iter_mut().zip(p.iter().zip(q)) {
+                        *a = p - q;
+                    }
+                    for (s, (p, q)) in contiguous(sym.rb_mut().col_mut(c)).iter_mut().zip(p.iter().zip(q)) {
+                        *s = p + q;
+                    }
+                }
+                Ok::<(), PanelError>(())
+            },
+        )?;
+        Ok((symmetric, antisymmetric))
+    }
+}
+
+/// The rows of an influence block ([`Horseshoes::rows`]).
+struct Rows {
+    targets: Vec<usize>,
+    points: Vec<Vector3<f64>>,
+    normals: Vec<Vector3<f64>>,
+    components: Vec<usize>,
+    /// For a row that holds a wakeless strip's total circulation, that strip's panels.
+    sums: Vec<Option<std::ops::Range<usize>>>,
+}
+
+/// A column of a faer matrix as a slice (an owned matrix's columns are contiguous).
+fn contiguous(column: faer::ColMut<'_, f64>) -> &mut [f64] {
+    column.try_as_col_major_mut().expect("contiguous column").as_slice_mut()
 }
 
 /// Solves the columns of `rhs` that are not all zero (a symmetric flow's antisymmetric half, and
@@ -662,8 +758,9 @@ impl VortexLattice {
                         rhs[(plane[a - nr], c)]
                     }
                 });
-                solve_live_columns(symmetric, &mut s);
-                solve_live_columns(antisymmetric, &mut d);
+                // Side by side: each half's refinement reads its matrix, and one core does not
+                // fill the memory's bandwidth.
+                rayon::join(|| solve_live_columns(symmetric, &mut s), || solve_live_columns(antisymmetric, &mut d));
                 for c in 0..k {
                     for a in 0..nr {
                         rhs[(right[a], c)] = s[(a, c)] + d[(a, c)];
@@ -1110,12 +1207,8 @@ impl VortexLattice {
                 let mut sums = vec![Wide::default(); width];
                 for s in &self.horseshoes.strips {
                     self.horseshoes.strip_wide(s, &wide, &lanes, scratch, None);
-                    for (row, v) in scratch.out.iter().enumerate() {
-                        let i = s.first + row;
-                        for (sum, &w) in sums.iter_mut().zip(&weights[i * width..(i + 1) * width]) {
-                            kernel::accumulate(sum, v, w);
-                        }
-                    }
+                    let rows = s.first..s.first + scratch.out.len();
+                    kernel::accumulate_rows(&mut sums, &scratch.out, &weights[rows.start * width..rows.end * width]);
                 }
                 chunk
                     .iter()

@@ -7,7 +7,7 @@ use morph_geometry::{
     Wing,
 };
 use morph_panel::flow::stability_to_body;
-use morph_panel::{Coefficients, FlowCondition, PanelError, VlmOptions, VortexLattice};
+use morph_panel::{Coefficients, FlowCondition, PanelError, StabilityDerivatives, VlmOptions, VortexLattice};
 use nalgebra::Vector3;
 
 fn flat_wing(aspect: f64, sweep: f64, nc: usize, ns: usize, spacing: Spacing) -> (LiftingSurface, Reference) {
@@ -162,6 +162,36 @@ fn symmetric_split_equals_full_solve() {
     }
     assert_relative_eq!(d1.beta.yaw, d2.beta.yaw, max_relative = 1e-9);
     assert_relative_eq!(d1.roll_rate.roll, d2.roll_rate.roll, max_relative = 1e-9);
+}
+
+/// The split's halves, assembled without the full rows, on AVL's own files: the Boeing 737 (a
+/// centreline fin in the plane of symmetry, a wakeless surface whose rows hold its strips' total
+/// circulation) and the wind-tunnel test (a tunnel of walls, a component of its own): every
+/// circulation and derivative equals the full f64 solve's (1e-10 of the largest circulation).
+#[test]
+fn symmetric_split_equals_full_solve_on_avls_files() {
+    let folder = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/avl_samples");
+    for name in ["b737.avl", "ttest.avl"] {
+        let geometry = morph_geometry::AvlGeometry::read(&folder.join(name)).unwrap();
+        let lattice = geometry.lattice().unwrap();
+        let split = VortexLattice::new(lattice.clone(), geometry.reference, VlmOptions::avl()).unwrap();
+        let options = VlmOptions::avl().with_symmetry(false).with_mixed_precision(false);
+        let full = VortexLattice::new(lattice, geometry.reference, options).unwrap();
+        assert!(split.uses_symmetry() && !full.uses_symmetry(), "{name}");
+        let flow = FlowCondition { beta: 0.04, rates: Vector3::new(0.2, -0.1, 0.15), ..FlowCondition::new(1.0, 0.06) };
+        let (s1, d1) = split.derivatives(&flow).unwrap();
+        let (s2, d2) = full.derivatives(&flow).unwrap();
+        let largest = s2.gamma.iter().fold(0.0f64, |m, g| m.max(g.abs()));
+        for (g1, g2) in s1.gamma.iter().zip(&s2.gamma) {
+            assert!((g1 - g2).abs() <= 1e-10 * largest, "{name}: {g1} against {g2}");
+        }
+        let rates = |d: &StabilityDerivatives| [d.alpha, d.beta, d.roll_rate, d.pitch_rate, d.yaw_rate];
+        for (a, b) in rates(&d1).iter().zip(rates(&d2)) {
+            for (x, y) in a.values().iter().zip(b.values()) {
+                assert_relative_eq!(*x, y, epsilon = 1e-9, max_relative = 1e-8);
+            }
+        }
+    }
 }
 
 /// Every right-hand-side derivative equals a central difference of the full solve (1e-6 relative).
