@@ -8,8 +8,11 @@
 //! refinement that stalls) the f64 LU is made and used instead.
 
 use crate::error::{PanelError, Result};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::lu::partial_pivoting::{factor, solve};
 use faer::linalg::solvers::{PartialPivLu, SolveCore};
-use faer::{Conj, Mat};
+use faer::perm::PermRef;
+use faer::{Conj, Mat, MatMut};
 use std::sync::OnceLock;
 
 /// The default limit on the memory of a solver's dense matrices: 4 GiB (raise it in the solver's
@@ -79,7 +82,7 @@ enum Factors {
 #[derive(Debug)]
 struct Mixed {
     matrix: Mat<f64>,
-    single: PartialPivLu<f32>,
+    single: SingleLu,
     /// Made the first time refinement stalls.
     double: OnceLock<PartialPivLu<f64>>,
 }
@@ -96,9 +99,8 @@ impl DenseLu {
     /// pivots are too small to refine from).
     pub fn with_precision(matrix: Mat<f64>, precision: Precision) -> Result<Self> {
         if precision == Precision::Mixed {
-            let single =
-                Mat::<f32>::from_fn(matrix.nrows(), matrix.ncols(), |i, j| matrix[(i, j)] as f32).partial_piv_lu();
-            let (smallest, largest) = pivot_range(single.U().diagonal().column_vector().iter().map(|d| d.abs()));
+            let single = SingleLu::new(&matrix);
+            let (smallest, largest) = pivot_range(single.lu.diagonal().column_vector().iter().map(|d| d.abs()));
             if smallest.is_finite() && smallest > F32_PIVOT_RATIO * largest {
                 return Ok(Self {
                     factors: Factors::Mixed(Box::new(Mixed { matrix, single, double: OnceLock::new() })),
@@ -185,13 +187,49 @@ fn pivot_range<T: Into<f64> + Copy>(pivots: impl Iterator<Item = T>) -> (f64, f6
     (smallest, largest)
 }
 
+/// The f32 LU of a matrix made in place, its L (unit, strictly below the diagonal) and U (on and
+/// above it) in one matrix as LAPACK keeps them: the f32 copy is the only one made.
+#[derive(Debug)]
+struct SingleLu {
+    lu: Mat<f32>,
+    forward: Vec<usize>,
+    backward: Vec<usize>,
+}
+
+impl SingleLu {
+    fn new(matrix: &Mat<f64>) -> Self {
+        let n = matrix.nrows();
+        let mut lu = Mat::<f32>::from_fn(n, n, |i, j| matrix[(i, j)] as f32);
+        let (mut forward, mut backward) = (vec![0; n], vec![0; n]);
+        let par = faer::get_global_parallelism();
+        let scratch = factor::lu_in_place_scratch::<usize, f32>(n, n, par, Default::default());
+        factor::lu_in_place(
+            lu.as_mut(),
+            &mut forward,
+            &mut backward,
+            par,
+            MemStack::new(&mut MemBuffer::new(scratch)),
+            Default::default(),
+        );
+        Self { lu, forward, backward }
+    }
+
+    fn solve_in_place(&self, rhs: MatMut<'_, f32>) {
+        let (n, k, par) = (self.lu.nrows(), rhs.ncols(), faer::get_global_parallelism());
+        let perm = PermRef::new_checked(&self.forward, &self.backward, n);
+        let scratch = solve::solve_in_place_scratch::<usize, f32>(n, k, par);
+        let (l, u) = (self.lu.as_ref(), self.lu.as_ref());
+        solve::solve_in_place_with_conj(l, u, perm, Conj::No, rhs, par, MemStack::new(&mut MemBuffer::new(scratch)));
+    }
+}
+
 /// Solves `matrix · x = rhs` in place by the f32 factors and f64 refinement; false (`rhs`
 /// untouched) where refinement stalls.
-fn refine(matrix: &Mat<f64>, single: &PartialPivLu<f32>, rhs: &mut Mat<f64>) -> bool {
+fn refine(matrix: &Mat<f64>, single: &SingleLu, rhs: &mut Mat<f64>) -> bool {
     let (n, k) = (rhs.nrows(), rhs.ncols());
     let through_single = |r: &Mat<f64>| -> Mat<f64> {
         let mut r32 = Mat::<f32>::from_fn(n, k, |i, j| r[(i, j)] as f32);
-        single.solve_in_place_with_conj(Conj::No, r32.as_mut());
+        single.solve_in_place(r32.as_mut());
         Mat::from_fn(n, k, |i, j| r32[(i, j)] as f64)
     };
     let largest = |m: &Mat<f64>, j: usize| (0..n).fold(0.0f64, |a, i| a.max(m[(i, j)].abs()));
