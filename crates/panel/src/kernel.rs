@@ -359,10 +359,14 @@ impl pulp::WithSimd for Accumulate<'_> {
         if w == 0 {
             return;
         }
-        for (v, row) in out.iter().zip(weights.chunks_exact(w)) {
-            for (sum, &k) in sums.iter_mut().zip(row) {
-                sum.add_scaled(v, k);
+        // Column by column into a local sum, which the compiler keeps in registers (through the
+        // slices it could not rule out that `sums` and `out` overlap).
+        for (c, sum) in sums.iter_mut().enumerate() {
+            let mut acc = *sum;
+            for (v, row) in out.iter().zip(weights.chunks_exact(w)) {
+                acc.add_scaled(v, row[c]);
             }
+            *sum = acc;
         }
     }
 }
