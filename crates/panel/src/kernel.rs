@@ -402,6 +402,16 @@ mod tests {
                 StripOp { shape, targets: &targets, core2: &cores, soft, scratch: &mut b, tolerance: Some(1e-9) };
             let hit_b = strip_lanes(baseline);
             assert_eq!(hit_a, hit_b);
+            // A lane not softened is the unsoftened kernel's to the bit, whatever its neighbours.
+            let mut c = Scratch::default();
+            strip(shape, &targets, &cores, None, &mut c, Some(1e-9));
+            if soft.is_some() {
+                for (va, vc) in a.out.iter().zip(&c.out) {
+                    for lane in (0..LANES).step_by(2) {
+                        assert_eq!(va.lane(lane).map(f64::to_bits), vc.lane(lane).map(f64::to_bits));
+                    }
+                }
+            }
             for (va, vb) in a.out.iter().zip(&b.out) {
                 for lane in 0..LANES {
                     assert_eq!(va.lane(lane).map(f64::to_bits), vb.lane(lane).map(f64::to_bits));

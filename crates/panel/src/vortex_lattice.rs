@@ -237,9 +237,10 @@ impl Horseshoes {
     ) -> Option<(usize, usize)> {
         let cores = components.map(|c| if c == s.component { s.core2[0] } else { s.core2[1] });
         // AVL softens the bound segments' end distances by the core. Within a component the core
-        // is 10⁻⁴ of the vortex's span, and the softening (by 10⁻⁸ of the distance at a span's
-        // distance) is left out, lane by lane: a target's influence does not depend on which
-        // targets share its lanes, so a mirrored system's halves are the full system's exactly.
+        // is 10⁻⁴ of the vortex's span (it would change a target's influence by about 10⁻⁸), and
+        // the softening is left out there lane by lane, so that a target's influence does not
+        // depend on which targets share its pass: a mirrored system's halves are then the full
+        // system's.
         let different = s.core2[1] > s.core2[0] && components.iter().any(|&c| c != s.component);
         let soft2 = components.map(|c| if c == s.component { 0.0 } else { s.core2[1] });
         let soft = different.then_some(&soft2);
