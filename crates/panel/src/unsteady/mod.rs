@@ -471,7 +471,7 @@ impl<M: Motion> UnsteadyLattice<M> {
             WakeModel::Prescribed => None,
             WakeModel::Free => Some(match self.wake_flow.take() {
                 Some(flow) => flow,
-                None => self.free_wake_flow(core2),
+                None => self.free_wake_flow(core2, self.is_symmetric()),
             }),
         };
         let mut k = 0;
@@ -572,13 +572,15 @@ impl<M: Motion> UnsteadyLattice<M> {
         }
 
         // 4. Loads.
+        // The surfaces, wakes and strengths as the roll-up and the loads see them, checked once.
+        let symmetric = self.is_symmetric();
         if self.options.wake == WakeModel::Free {
             // The flow the next step moves the wake in: every ring at its strength now.
-            self.wake_flow = Some(self.free_wake_flow(core2));
+            self.wake_flow = Some(self.free_wake_flow(core2, symmetric));
         }
         // Two earlier solves give the second-order rate; the strengths before the start are not one.
         let earlier = (self.solves >= 2).then_some(self.earlier.as_slice());
-        let loads = self.loads(&previous, earlier, &force_points, wake_at_force, core2);
+        let loads = self.loads(&previous, earlier, &force_points, wake_at_force, core2, symmetric);
         self.earlier = previous;
         self.solves += 1;
         if !(loads.loads.force.iter().chain(loads.loads.moment.iter()).all(|v| v.is_finite())) {
@@ -778,8 +780,8 @@ impl<M: Motion> UnsteadyLattice<M> {
 
     /// The velocity every ring at its present strength induces at the free wake's vertices behind
     /// its newest row ([`Self::free_vertices`]): by the wake's tree where one is set, the
-    /// vertices as a tree of their own.
-    fn free_wake_flow(&self, core2: f64) -> Vec<Vector3<f64>> {
+    /// vertices as a tree of their own; `symmetric` as [`Self::is_symmetric`] says.
+    fn free_wake_flow(&self, core2: f64, symmetric: bool) -> Vec<Vector3<f64>> {
         // The surfaces and the near wake in a tree of their own; the far wake's tree is the step's.
         let sheet = self.near_sheet(true);
         let theta = self.options.roll_up_tree.or(self.options.wake_tree);
@@ -796,7 +798,7 @@ impl<M: Motion> UnsteadyLattice<M> {
             v
         };
         let targets = self.free_vertices();
-        if self.is_symmetric() {
+        if symmetric {
             // Each row runs from tip to tip: a vertex's mirror image is its row's reverse.
             let mut partners = Vec::with_capacity(targets.len());
             for wake in &self.wakes {
@@ -975,7 +977,8 @@ impl<M: Motion> UnsteadyLattice<M> {
 
     /// The loads at the end of a step from the strengths of the two steps before (`earlier` when
     /// both were solved); `wake_at_force` is the older wake's velocity at the force points when it
-    /// was evaluated directly (otherwise the stored influences give it).
+    /// was evaluated directly (otherwise the stored influences give it); `symmetric` as
+    /// [`Self::is_symmetric`] says.
     fn loads(
         &self,
         previous: &[f64],
@@ -983,6 +986,7 @@ impl<M: Motion> UnsteadyLattice<M> {
         force_points: &[Vector3<f64>],
         wake_at_force: Option<Vec<Vector3<f64>>>,
         core2: f64,
+        symmetric: bool,
     ) -> UnsteadyLoads {
         let rho = self.options.density;
         let freestream = Vector3::new(self.options.airspeed, 0.0, 0.0);
@@ -995,7 +999,7 @@ impl<M: Motion> UnsteadyLattice<M> {
             let rows = [wake.rows[0].as_slice(), wake.rows[1].as_slice()];
             near.add(&rows, |_, j| wake.strengths[0][j], &[0]);
         }
-        let mut velocity = if self.is_symmetric() {
+        let mut velocity = if symmetric {
             self.mirrored(force_points, |points| near.velocities(points, core2))
         } else {
             near.velocities(force_points, core2)
