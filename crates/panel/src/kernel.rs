@@ -87,26 +87,37 @@ fn add_segment(
     let mut hit = tolerance2;
     for i in 0..LANES {
         let (x1, y1, z1, x2, y2, z2) = (r1.x[i], r1.y[i], r1.z[i], r2.x[i], r2.y[i], r2.z[i]);
-        let (cx, cy, cz) = (y1 * z2 - z1 * y2, z1 * x2 - x1 * z2, x1 * y2 - y1 * x2);
-        let (x0, y0, z0) = (x1 - x2, y1 - y2, z1 - z2);
-        let cross2 = cx * cx + cy * cy + cz * cz;
-        let length2 = x0 * x0 + y0 * y0 + z0 * z0;
-        let denominator = cross2 + core2[i] * length2;
         let (mut i1, mut i2) = (a.inv[i], b.inv[i]);
         if let Some(soft2) = soft {
             i1 /= (1.0 + soft2[i] * i1 * i1).sqrt();
             i2 /= (1.0 + soft2[i] * i2 * i2).sqrt();
         }
-        let projection = x0 * (x1 * i1 - x2 * i2) + y0 * (y1 * i1 - y2 * i2) + z0 * (z1 * i1 - z2 * i2);
-        let valid = denominator > 0.0 && i1 != 0.0 && i2 != 0.0;
-        let k = if valid { FOUR_PI_INV * projection / denominator } else { 0.0 };
-        out.x[i] += k * cx;
-        out.y[i] += k * cy;
-        out.z[i] += k * cz;
+        let v = segment_lane([x1, y1, z1], i1, [x2, y2, z2], i2, core2[i], FOUR_PI_INV);
+        out.x[i] += v[0];
+        out.y[i] += v[1];
+        out.z[i] += v[2];
         if let Some((t2, flags)) = hit.as_mut() {
+            let (cx, cy, cz) = (y1 * z2 - z1 * y2, z1 * x2 - x1 * z2, x1 * y2 - y1 * x2);
+            let (x0, y0, z0) = (x1 - x2, y1 - y2, z1 - z2);
+            let (cross2, length2) = (cx * cx + cy * cy + cz * cz, x0 * x0 + y0 * y0 + z0 * z0);
             flags[i] |= x1 * x2 + y1 * y2 + z1 * z2 < 0.0 && cross2 <= *t2 * length2;
         }
     }
+}
+
+/// A segment's velocity at a target from the target's positions relative to the segment's ends,
+/// `r1` and `r2`, their reciprocal lengths (zero for zero) and the strength over 4π: one lane of
+/// every segment kernel (the horseshoes', and the unsteady lattice's sheets and tree), branch-free
+/// (a target on the segment's line or at an end gets nothing).
+#[inline(always)]
+pub(crate) fn segment_lane(r1: [f64; 3], i1: f64, r2: [f64; 3], i2: f64, core2: f64, strength: f64) -> [f64; 3] {
+    let ([x1, y1, z1], [x2, y2, z2]) = (r1, r2);
+    let (cx, cy, cz) = (y1 * z2 - z1 * y2, z1 * x2 - x1 * z2, x1 * y2 - y1 * x2);
+    let (dx, dy, dz) = (x1 - x2, y1 - y2, z1 - z2);
+    let denominator = cx * cx + cy * cy + cz * cz + core2 * (dx * dx + dy * dy + dz * dz);
+    let dot = dx * (x1 * i1 - x2 * i2) + dy * (y1 * i1 - y2 * i2) + dz * (z1 * i1 - z2 * i2);
+    let k = if denominator > 0.0 && i1 > 0.0 && i2 > 0.0 { strength * dot / denominator } else { 0.0 };
+    [k * cx, k * cy, k * cz]
 }
 
 /// `out += sign · v` of the unit semi-infinite vortex from `a` along +x.

@@ -1,6 +1,7 @@
 //! Vortex sheets of rings as net segments, and their induced velocities.
 
 use crate::biot_savart::{reciprocal, segment_relative};
+use crate::kernel::segment_lane;
 
 /// Targets per kernel pass.
 const LANES: usize = 8;
@@ -138,20 +139,6 @@ fn block_lanes(op: BlockOp<'_>) -> [[f64; LANES]; 3] {
         }
     }
     sum
-}
-
-/// A segment's velocity at a target from the target's positions relative to the segment's ends,
-/// `r1` and `r2`, their reciprocal lengths (zero for zero) and the strength over 4π: one lane of
-/// the kernels, branch-free (a target on the segment's line or at an end gets nothing).
-#[inline(always)]
-pub(super) fn segment_lane(r1: [f64; 3], i1: f64, r2: [f64; 3], i2: f64, core2: f64, strength: f64) -> [f64; 3] {
-    let ([x1, y1, z1], [x2, y2, z2]) = (r1, r2);
-    let (cx, cy, cz) = (y1 * z2 - z1 * y2, z1 * x2 - x1 * z2, x1 * y2 - y1 * x2);
-    let (dx, dy, dz) = (x1 - x2, y1 - y2, z1 - z2);
-    let denominator = cx * cx + cy * cy + cz * cz + core2 * (dx * dx + dy * dy + dz * dz);
-    let dot = dx * (x1 * i1 - x2 * i2) + dy * (y1 * i1 - y2 * i2) + dz * (z1 * i1 - z2 * i2);
-    let k = if denominator > 0.0 && i1 > 0.0 && i2 > 0.0 { strength * dot / denominator } else { 0.0 };
-    [k * cx, k * cy, k * cz]
 }
 
 /// The velocity of a unit ring with corners `c` (in turning order) at `p`.

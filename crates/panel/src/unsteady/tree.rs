@@ -22,8 +22,9 @@
 //! that field's gradient at the target node's centre handed down the node's subtree as a
 //! first-order expansion.
 
-use super::sheet::{segment_lane, Sheet};
+use super::sheet::Sheet;
 use crate::biot_savart::{reciprocal, segment_relative};
+use crate::kernel::segment_lane;
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 
