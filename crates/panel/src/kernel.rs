@@ -107,17 +107,43 @@ fn add_segment(
 
 /// A segment's velocity at a target from the target's positions relative to the segment's ends,
 /// `r1` and `r2`, their reciprocal lengths (zero for zero) and the strength over 4π: one lane of
-/// every segment kernel (the horseshoes', and the unsteady lattice's sheets and tree), branch-free
-/// (a target on the segment's line or at an end gets nothing).
+/// every segment kernel whose targets share the segments' ends (the horseshoes', and the unsteady
+/// lattice's sheets), branch-free (a target on the segment's line or at an end gets nothing).
 #[inline(always)]
 pub(crate) fn segment_lane(r1: [f64; 3], i1: f64, r2: [f64; 3], i2: f64, core2: f64, strength: f64) -> [f64; 3] {
+    let (c, d, denominator) = lane_geometry(r1, r2, core2);
+    let ([x1, y1, z1], [x2, y2, z2]) = (r1, r2);
+    let dot = d[0] * (x1 * i1 - x2 * i2) + d[1] * (y1 * i1 - y2 * i2) + d[2] * (z1 * i1 - z2 * i2);
+    let k = if denominator > 0.0 && i1 > 0.0 && i2 > 0.0 { strength * dot / denominator } else { 0.0 };
+    [k * c[0], k * c[1], k * c[2]]
+}
+
+/// [`segment_lane`] for a segment whose ends are its own (a tree leaf's segments, in no shared
+/// vertex order): the two lengths enter over one common denominator,
+/// $\mathbf d\cdot(\mathbf r_1/r_1 - \mathbf r_2/r_2) = (r_2\,\mathbf d\cdot\mathbf r_1 - r_1\,\mathbf d\cdot\mathbf r_2)/(r_1 r_2)$,
+/// so a lane costs two roots and one division instead of two roots and three divisions.
+#[inline(always)]
+pub(crate) fn segment_lane_own_ends(r1: [f64; 3], r2: [f64; 3], core2: f64, strength: f64) -> [f64; 3] {
+    let (c, d, denominator) = lane_geometry(r1, r2, core2);
+    let ([x1, y1, z1], [x2, y2, z2]) = (r1, r2);
+    let n1 = (x1 * x1 + y1 * y1 + z1 * z1).sqrt();
+    let n2 = (x2 * x2 + y2 * y2 + z2 * z2).sqrt();
+    let along = (d[0] * x1 + d[1] * y1 + d[2] * z1) * n2 - (d[0] * x2 + d[1] * y2 + d[2] * z2) * n1;
+    // Zero when the target is at an end or on the segment's line.
+    let whole = denominator * n1 * n2;
+    let k = if whole > 0.0 { strength * along / whole } else { 0.0 };
+    [k * c[0], k * c[1], k * c[2]]
+}
+
+/// What every segment lane needs of `r1` and `r2`: their cross product, their difference (the
+/// segment, reversed) and the core-softened denominator $|\mathbf r_1\times\mathbf r_2|^2 + \delta^2 |\mathbf r_1 - \mathbf r_2|^2$.
+#[inline(always)]
+fn lane_geometry(r1: [f64; 3], r2: [f64; 3], core2: f64) -> ([f64; 3], [f64; 3], f64) {
     let ([x1, y1, z1], [x2, y2, z2]) = (r1, r2);
     let (cx, cy, cz) = (y1 * z2 - z1 * y2, z1 * x2 - x1 * z2, x1 * y2 - y1 * x2);
     let (dx, dy, dz) = (x1 - x2, y1 - y2, z1 - z2);
     let denominator = cx * cx + cy * cy + cz * cz + core2 * (dx * dx + dy * dy + dz * dz);
-    let dot = dx * (x1 * i1 - x2 * i2) + dy * (y1 * i1 - y2 * i2) + dz * (z1 * i1 - z2 * i2);
-    let k = if denominator > 0.0 && i1 > 0.0 && i2 > 0.0 { strength * dot / denominator } else { 0.0 };
-    [k * cx, k * cy, k * cz]
+    ([cx, cy, cz], [dx, dy, dz], denominator)
 }
 
 /// `out += sign · v` of the unit semi-infinite vortex from `a` along +x.
@@ -428,6 +454,29 @@ mod tests {
                     assert_eq!(va.lane(lane).map(f64::to_bits), vb.lane(lane).map(f64::to_bits));
                 }
             }
+        }
+    }
+
+    /// The lane with the lengths over one denominator is the lane with their reciprocals to
+    /// rounding, with and without a core, and gives nothing at an end.
+    #[test]
+    fn a_segments_own_ends_lane_is_the_shared_ends_lane() {
+        let (a, b) = (Vector3::new(0.1, -0.2, 0.05), Vector3::new(0.4, 0.3, -0.1));
+        let lane = |p: Vector3<f64>, core2: f64| {
+            let (r1, r2) = (p - a, p - b);
+            let (i1, i2) = (1.0 / r1.norm(), 1.0 / r2.norm());
+            let (r1, r2) = ([r1.x, r1.y, r1.z], [r2.x, r2.y, r2.z]);
+            (segment_lane(r1, i1, r2, i2, core2, 0.7), segment_lane_own_ends(r1, r2, core2, 0.7))
+        };
+        for (k, core2) in (0..40).zip([0.0, 1e-4].into_iter().cycle()) {
+            let t = f64::from(k);
+            let p = Vector3::new((0.7 * t).sin() * 3.0, (0.3 * t).cos() * 2.0, 0.1 * t - 2.0);
+            let (shared, own) = lane(p, core2);
+            let size = shared.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            assert!(shared.iter().zip(&own).all(|(x, y)| (x - y).abs() <= 1e-13 * size), "{shared:?} {own:?}");
+        }
+        for p in [a, b] {
+            assert!(lane(p, 0.0).1.iter().all(|v| *v == 0.0));
         }
     }
 

@@ -62,7 +62,7 @@ use nalgebra::Vector3;
 use rayon::prelude::*;
 use sheet::{ring_velocity, Sheet};
 use std::collections::VecDeque;
-use tree::SegmentTree;
+use tree::{PointTree, SegmentTree};
 
 /// Where the vorticity shed over the last step sits: this share of the step's travel at the
 /// freestream behind the surface's trailing edge (Katz & Plotkin, §13.7–13.8: 0.2–0.3 of
@@ -786,12 +786,14 @@ impl<M: Motion> UnsteadyLattice<M> {
         let sheet = self.near_sheet(true);
         let theta = self.options.roll_up_tree.or(self.options.wake_tree);
         let field = |points: &[Vector3<f64>]| {
-            let mut v = match theta {
-                Some(theta) => SegmentTree::new(&sheet, theta).velocities_grouped(points, core2, theta),
-                None => sheet.velocities(points, core2),
+            // One tree of the targets for both source trees.
+            let tree = (theta.is_some() || self.far.is_some()).then(|| PointTree::new(points));
+            let mut v = match (theta, &tree) {
+                (Some(theta), Some(tree)) => SegmentTree::new(&sheet, theta).velocities_at(tree, core2, theta),
+                _ => sheet.velocities(points, core2),
             };
-            if let Some(far) = &self.far {
-                for (v, u) in v.iter_mut().zip(far.velocities_grouped(points, core2, theta.unwrap_or(far.theta()))) {
+            if let (Some(far), Some(tree)) = (&self.far, &tree) {
+                for (v, u) in v.iter_mut().zip(far.velocities_at(tree, core2, theta.unwrap_or(far.theta()))) {
                     *v += u;
                 }
             }

@@ -110,10 +110,15 @@ impl pulp::WithSimd for BlockOp<'_> {
 #[inline(always)]
 fn block_lanes(op: BlockOp<'_>) -> [[f64; LANES]; 3] {
     let BlockOp { block, vertices, active, rel, core2 } = op;
+    // The targets in lane arrays first: gathered inside the vertex loop, they kept it scalar.
+    let mut p = [[0.0; LANES]; 3];
+    for l in 0..LANES {
+        let t = block[l.min(block.len() - 1)];
+        (p[0][l], p[1][l], p[2][l]) = (t.x, t.y, t.z);
+    }
     for (slot, v) in rel.iter_mut().zip(vertices) {
         for l in 0..LANES {
-            let p = block[l.min(block.len() - 1)];
-            let (x, y, z) = (p.x - v.x, p.y - v.y, p.z - v.z);
+            let (x, y, z) = (p[0][l] - v.x, p[1][l] - v.y, p[2][l] - v.z);
             let n = (x * x + y * y + z * z).sqrt();
             slot[0][l] = x;
             slot[1][l] = y;

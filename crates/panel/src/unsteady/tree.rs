@@ -24,7 +24,7 @@
 
 use super::sheet::Sheet;
 use crate::biot_savart::{reciprocal, segment_relative};
-use crate::kernel::segment_lane;
+use crate::kernel::segment_lane_own_ends;
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 
@@ -54,28 +54,30 @@ type Segment = (Vector3<f64>, Vector3<f64>, f64);
 #[derive(Debug, Clone)]
 pub(crate) struct SegmentTree {
     segments: Vec<Segment>,
-    nodes: Vec<Node>,
-    /// What the traversal reads of every node, packed: the expansions are read only where a node
-    /// is taken whole.
-    hot: Vec<Hot>,
+    /// The nodes as the walks read them, root first, each left subtree before its right.
+    nodes: Vec<Packed>,
     theta: f64,
 }
 
-/// A grouped walk's squared core and opening angle.
+/// A grouped walk's squared core and squared opening angle.
 #[derive(Debug, Clone, Copy)]
 struct Walk {
     core2: f64,
-    theta: f64,
+    theta2: f64,
 }
 
-/// A node's sphere and its children, or (`leaf`) its segments' range.
+/// A node as the walks read it: its sphere and its children, or (`leaf`) its segments' range,
+/// then its expansion. One record a node: a node taken whole is read from the cache lines its
+/// test has just brought in (two arrays cost a second miss a node, a quarter of the walk's time).
 #[derive(Debug, Clone, Copy)]
-struct Hot {
-    centre: [f64; 3],
+struct Packed {
+    centre: Vector3<f64>,
     radius: f64,
     first: u32,
     second: u32,
     leaf: bool,
+    element: Vector3<f64>,
+    moment: Matrix3<f64>,
 }
 
 /// Nodes with more segments than this build their two halves side by side.
@@ -101,17 +103,17 @@ impl SegmentTree {
         if !segments.is_empty() {
             build(&segments, 0, LEAF, 0, &mut nodes);
         }
-        let hot = nodes
+        let nodes = nodes
             .par_iter()
             .map(|n| {
                 let (first, second, leaf) = match n.children {
                     Some([a, b]) => (a as u32, b as u32, false),
                     None => (n.segments.start as u32, n.segments.end as u32, true),
                 };
-                Hot { centre: [n.centre.x, n.centre.y, n.centre.z], radius: n.radius, first, second, leaf }
+                Packed { centre: n.centre, radius: n.radius, first, second, leaf, element: n.element, moment: n.first }
             })
             .collect();
-        Self { segments, nodes, hot, theta }
+        Self { segments, nodes, theta }
     }
 
     /// The opening angle [`Self::velocities`] walks the tree with.
@@ -131,19 +133,20 @@ impl SegmentTree {
         if self.nodes.is_empty() {
             return v;
         }
-        let mut stack = vec![0usize];
+        let theta2 = self.theta * self.theta;
+        let mut stack = vec![0u32];
         while let Some(i) = stack.pop() {
-            let node = &self.nodes[i];
+            let node = &self.nodes[i as usize];
             let r = p - node.centre;
-            let distance = r.norm();
-            if node.radius < self.theta * distance {
-                v += far_field(&r, distance, &node.element, &node.first);
+            let distance2 = r.norm_squared();
+            if node.radius * node.radius < theta2 * distance2 {
+                v += far_field(&r, distance2.sqrt(), &node.element, &node.moment);
                 continue;
             }
-            match node.children {
-                Some([a, b]) => stack.extend([a, b]),
-                None => {
-                    for (a, b, g) in &self.segments[node.segments.clone()] {
+            match node.leaf {
+                false => stack.extend([node.first, node.second]),
+                true => {
+                    for (a, b, g) in &self.segments[node.first as usize..node.second as usize] {
                         let (r1, r2) = (p - a, p - b);
                         v += segment_relative(&r1, reciprocal(r1.norm()), &r2, reciprocal(r2.norm()), core2) * *g;
                     }
@@ -160,14 +163,22 @@ impl SegmentTree {
     /// wake's own vertices: the walk is shared by a node's targets, and its near field goes four
     /// targets at a time through a kernel in the processor's widest vectors.
     pub(crate) fn velocities_grouped(&self, targets: &[Vector3<f64>], core2: f64, theta: f64) -> Vec<Vector3<f64>> {
-        let mut out = vec![Vector3::zeros(); targets.len()];
-        if self.nodes.is_empty() || targets.is_empty() {
+        if self.nodes.is_empty() {
+            return vec![Vector3::zeros(); targets.len()];
+        }
+        self.velocities_at(&PointTree::new(targets), core2, theta)
+    }
+
+    /// [`Self::velocities_grouped`] at targets already in a tree: one point tree serves every
+    /// source tree the targets see.
+    pub(crate) fn velocities_at(&self, points: &PointTree<'_>, core2: f64, theta: f64) -> Vec<Vector3<f64>> {
+        let mut out = vec![Vector3::zeros(); points.points.len()];
+        if self.nodes.is_empty() || points.nodes.is_empty() {
             return out;
         }
-        let points = PointTree::new(targets);
-        let mut sorted = vec![Vector3::zeros(); targets.len()];
+        let mut sorted = vec![Vector3::zeros(); out.len()];
         let local = Local { centre: points.nodes[0].centre, value: Vector3::zeros(), gradient: Matrix3::zeros() };
-        self.descend(&points, 0, vec![0], local, &mut sorted, Walk { core2, theta });
+        self.descend(points, 0, vec![0], local, &mut sorted, Walk { core2, theta2: theta * theta });
         for (&k, v) in points.order.iter().zip(sorted) {
             out[k as usize] = v;
         }
@@ -186,18 +197,17 @@ impl SegmentTree {
         out: &mut [Vector3<f64>],
         walk: Walk,
     ) {
-        let Walk { core2, theta } = walk;
+        let Walk { core2, theta2 } = walk;
         let node = &points.nodes[t];
         let mut local = local.moved_to(node.centre);
         let (mut deeper, mut direct) = (Vec::new(), Vec::new());
         let mut stack = candidates;
         while let Some(s) = stack.pop() {
-            let source = &self.hot[s as usize];
-            let r = node.centre - Vector3::from(source.centre);
-            let distance = r.norm();
-            if node.radius + source.radius < theta * distance {
-                let far = &self.nodes[s as usize];
-                let (value, gradient) = far_field_and_gradient(&r, distance, &far.element, &far.first);
+            let source = &self.nodes[s as usize];
+            let r = node.centre - source.centre;
+            let (distance2, reach) = (r.norm_squared(), node.radius + source.radius);
+            if reach * reach < theta2 * distance2 {
+                let (value, gradient) = far_field_and_gradient(&r, distance2.sqrt(), &source.element, &source.moment);
                 local.value += value;
                 local.gradient += gradient;
                 continue;
@@ -444,10 +454,7 @@ fn leaf_lanes(op: LeafOp<'_>) -> [[f64; TARGET_LEAF]; 3] {
             for l in 0..TARGET_LEAF {
                 let r1 = [p[0][l] - a.x, p[1][l] - a.y, p[2][l] - a.z];
                 let r2 = [p[0][l] - b.x, p[1][l] - b.y, p[2][l] - b.z];
-                let n1 = (r1[0] * r1[0] + r1[1] * r1[1] + r1[2] * r1[2]).sqrt();
-                let n2 = (r2[0] * r2[0] + r2[1] * r2[1] + r2[2] * r2[2]).sqrt();
-                let (i1, i2) = (if n1 > 0.0 { 1.0 / n1 } else { 0.0 }, if n2 > 0.0 { 1.0 / n2 } else { 0.0 });
-                let v = segment_lane(r1, i1, r2, i2, core2, g);
+                let v = segment_lane_own_ends(r1, r2, core2, g);
                 sum[0][l] += v[0];
                 sum[1][l] += v[1];
                 sum[2][l] += v[2];
@@ -460,49 +467,63 @@ fn leaf_lanes(op: LeafOp<'_>) -> [[f64; TARGET_LEAF]; 3] {
 /// Target nodes with more targets than this descend their two halves side by side.
 const PARALLEL_TARGETS: usize = 1024;
 
-/// A node of the targets' tree: its bounding sphere, its children, its targets in the tree's order.
+/// A node of the targets' tree: its box and bounding sphere, its children, its targets in the
+/// tree's order.
 #[derive(Debug, Clone)]
 struct PointNode {
+    low: Vector3<f64>,
+    high: Vector3<f64>,
     centre: Vector3<f64>,
     radius: f64,
     children: Option<[usize; 2]>,
     targets: std::ops::Range<usize>,
 }
 
-/// The targets as a tree, halving their Morton order as the segments' tree does.
+/// Targets as a tree, halving their Morton order as the segments' tree does.
 #[derive(Debug, Clone)]
-struct PointTree<'a> {
+pub(crate) struct PointTree<'a> {
     points: &'a [Vector3<f64>],
     order: Vec<u32>,
     nodes: Vec<PointNode>,
 }
 
 impl<'a> PointTree<'a> {
-    fn new(points: &'a [Vector3<f64>]) -> Self {
+    /// The tree of `points`.
+    pub(crate) fn new(points: &'a [Vector3<f64>]) -> Self {
         let order = morton_order(points);
         let mut nodes = Vec::with_capacity(2 * points.len() / TARGET_LEAF + 1);
-        point_nodes(points, &order, 0, &mut nodes);
+        if !points.is_empty() {
+            point_nodes(points, &order, 0, &mut nodes);
+        }
         Self { points, order, nodes }
     }
 }
 
 /// The nodes over `order[..]` (starting at `start` in the tree's order) into `nodes`, root first;
-/// returns the root's index.
+/// returns the root's index. A parent's box is its children's together: each target is read once.
 fn point_nodes(points: &[Vector3<f64>], order: &[u32], start: usize, nodes: &mut Vec<PointNode>) -> usize {
-    let (mut low, mut high) = (Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY));
-    for &k in order {
-        low = low.inf(&points[k as usize]);
-        high = high.sup(&points[k as usize]);
-    }
     let index = nodes.len();
     let targets = start..start + order.len();
-    nodes.push(PointNode { centre: (low + high) / 2.0, radius: (high - low).norm() / 2.0, children: None, targets });
-    if order.len() > TARGET_LEAF {
+    let empty = (Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY));
+    nodes.push(PointNode {
+        low: empty.0,
+        high: empty.1,
+        centre: Vector3::zeros(),
+        radius: 0.0,
+        children: None,
+        targets,
+    });
+    let (low, high) = if order.len() > TARGET_LEAF {
         let middle = order.len() / 2;
         let a = point_nodes(points, &order[..middle], start, nodes);
         let b = point_nodes(points, &order[middle..], start + middle, nodes);
         nodes[index].children = Some([a, b]);
-    }
+        (nodes[a].low.inf(&nodes[b].low), nodes[a].high.sup(&nodes[b].high))
+    } else {
+        order.iter().fold(empty, |(low, high), &k| (low.inf(&points[k as usize]), high.sup(&points[k as usize])))
+    };
+    let node = &mut nodes[index];
+    (node.low, node.high, node.centre, node.radius) = (low, high, (low + high) / 2.0, (high - low).norm() / 2.0);
     index
 }
 
