@@ -119,31 +119,74 @@ pub(crate) fn segment_lane(r1: [f64; 3], i1: f64, r2: [f64; 3], i2: f64, core2: 
 }
 
 /// [`segment_lane`] for a segment whose ends are its own (a tree leaf's segments, in no shared
-/// vertex order): the two lengths enter over one common denominator,
-/// $\mathbf d\cdot(\mathbf r_1/r_1 - \mathbf r_2/r_2) = (r_2\,\mathbf d\cdot\mathbf r_1 - r_1\,\mathbf d\cdot\mathbf r_2)/(r_1 r_2)$,
-/// so a lane costs two roots and one division instead of two roots and three divisions.
+/// vertex order), in either precision, in a form without cancellation. With
+/// $\mathbf d = \mathbf r_1 - \mathbf r_2$, $\mathbf c = \mathbf r_1\times\mathbf r_2$ and $|\mathbf c|^2 = (r_1r_2 - \mathbf r_1\cdot\mathbf r_2)(r_1r_2 + \mathbf r_1\cdot\mathbf r_2)$,
+/// $\mathbf d\cdot(\mathbf r_1/r_1 - \mathbf r_2/r_2) = (r_1 + r_2)(r_1r_2 - \mathbf r_1\cdot\mathbf r_2)/(r_1r_2)$. Beside the
+/// segment ($\mathbf r_1\cdot\mathbf r_2 < 0$) the last factor is taken as it stands; beyond its ends,
+/// where it is a difference of nearly equal numbers, as $|\mathbf c|^2/(r_1r_2 + \mathbf r_1\cdot\mathbf r_2)$.
+/// The difference form loses all its digits at a target near the line of a segment of its own
+/// row, which in single precision, with a small core, gave velocities of a few per cent of a
+/// segment's (the lift of a free wake 2 % off). A lane costs two roots and one division.
 #[inline(always)]
-pub(crate) fn segment_lane_own_ends(r1: [f64; 3], r2: [f64; 3], core2: f64, strength: f64) -> [f64; 3] {
-    let (c, d, denominator) = lane_geometry(r1, r2, core2);
+pub(crate) fn segment_lane_own_ends<T: Real>(r1: [T; 3], r2: [T; 3], core2: T, strength: T) -> [T; 3] {
+    let (c, _, denominator) = lane_geometry(r1, r2, core2);
     let ([x1, y1, z1], [x2, y2, z2]) = (r1, r2);
     let n1 = (x1 * x1 + y1 * y1 + z1 * z1).sqrt();
     let n2 = (x2 * x2 + y2 * y2 + z2 * z2).sqrt();
-    let along = (d[0] * x1 + d[1] * y1 + d[2] * z1) * n2 - (d[0] * x2 + d[1] * y2 + d[2] * z2) * n1;
+    let (product, dot) = (n1 * n2, x1 * x2 + y1 * y2 + z1 * z2);
+    let cross2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
+    // (r1 r2 − r1·r2) as `apart / over`.
+    let (apart, over) = if dot < T::ZERO { (product - dot, T::ONE) } else { (cross2, product + dot) };
     // Zero when the target is at an end or on the segment's line.
-    let whole = denominator * n1 * n2;
-    let k = if whole > 0.0 { strength * along / whole } else { 0.0 };
+    let whole = denominator * product * over;
+    let k = if whole > T::ZERO { strength * (n1 + n2) * apart / whole } else { T::ZERO };
     [k * c[0], k * c[1], k * c[2]]
 }
 
 /// What every segment lane needs of `r1` and `r2`: their cross product, their difference (the
 /// segment, reversed) and the core-softened denominator $|\mathbf r_1\times\mathbf r_2|^2 + \delta^2 |\mathbf r_1 - \mathbf r_2|^2$.
 #[inline(always)]
-fn lane_geometry(r1: [f64; 3], r2: [f64; 3], core2: f64) -> ([f64; 3], [f64; 3], f64) {
+fn lane_geometry<T: Real>(r1: [T; 3], r2: [T; 3], core2: T) -> ([T; 3], [T; 3], T) {
     let ([x1, y1, z1], [x2, y2, z2]) = (r1, r2);
     let (cx, cy, cz) = (y1 * z2 - z1 * y2, z1 * x2 - x1 * z2, x1 * y2 - y1 * x2);
     let (dx, dy, dz) = (x1 - x2, y1 - y2, z1 - z2);
     let denominator = cx * cx + cy * cy + cz * cz + core2 * (dx * dx + dy * dy + dz * dz);
     ([cx, cy, cz], [dx, dy, dz], denominator)
+}
+
+/// The floating-point types a segment lane runs in.
+pub(crate) trait Real:
+    Copy
+    + PartialOrd
+    + std::ops::Add<Output = Self>
+    + std::ops::Sub<Output = Self>
+    + std::ops::Mul<Output = Self>
+    + std::ops::Div<Output = Self>
+{
+    /// Zero.
+    const ZERO: Self;
+    /// One.
+    const ONE: Self;
+    /// The square root.
+    fn sqrt(self) -> Self;
+}
+
+impl Real for f64 {
+    const ZERO: Self = 0.0;
+    const ONE: Self = 1.0;
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        f64::sqrt(self)
+    }
+}
+
+impl Real for f32 {
+    const ZERO: Self = 0.0;
+    const ONE: Self = 1.0;
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        f32::sqrt(self)
+    }
 }
 
 /// `out += sign · v` of the unit semi-infinite vortex from `a` along +x.
@@ -477,6 +520,24 @@ mod tests {
         }
         for p in [a, b] {
             assert!(lane(p, 0.0).1.iter().all(|v| *v == 0.0));
+        }
+        // In single precision beyond the ends, near the segment's line (where a difference of the
+        // two ends' terms would lose every digit), within 1e-5 of a segment's velocity at its own
+        // length's distance (measured 2.4e-8).
+        let size = {
+            let p = 0.5 * (a + b) + (b - a).norm() * Vector3::z();
+            lane(p, 0.0).0.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+        };
+        let single = |v: Vector3<f64>| [v.x as f32, v.y as f32, v.z as f32];
+        for (k, offset) in (0..30).zip([1e-2, 1e-4, 1e-6].into_iter().cycle()) {
+            let along = if k % 2 == 0 { 1.5 + 0.2 * f64::from(k) } else { -0.5 - 0.2 * f64::from(k) };
+            let p = a + (b - a) * along + offset * Vector3::new(0.3, -0.1, 1.0);
+            for core2 in [1e-8, 1e-4] {
+                let double = lane(p, core2).1;
+                let f = segment_lane_own_ends(single(p - a), single(p - b), core2 as f32, 0.7f32);
+                let error = double.iter().zip(&f).fold(0.0f64, |m, (d, f)| m.max((d - f64::from(*f)).abs()));
+                assert!(error < 1e-5 * size, "{k} {offset} {core2}: {double:?} {f:?}");
+            }
         }
     }
 

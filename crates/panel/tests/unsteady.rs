@@ -482,10 +482,10 @@ fn the_wake_tree_is_the_direct_sum_when_opened_and_close_when_not() {
     );
     assert!(fine < 2e-4 && fine < coarse, "{fine} {coarse}");
     let free = run(WakeModel::Free, None, 40);
-    // The tree's leaves take a segment's two lengths over one denominator and the direct sum
-    // each by its reciprocal: rounding the free wake carries from step to step (measured 1.8e-12).
+    // The roll-up sums the far wake's leaves in single precision (`Near::Single`), and the free
+    // wake carries that rounding from step to step: measured 6.4e-7 (1.8e-12 in double precision).
     let opened = largest_difference(&free, &run(WakeModel::Free, Some(0.0), 40));
-    assert!(opened < 1e-11, "{opened}");
+    assert!(opened < 3e-6, "{opened}");
     assert!(largest_difference(&free, &run(WakeModel::Free, Some(0.05), 40)) < 2e-4);
 }
 

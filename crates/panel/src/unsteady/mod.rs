@@ -62,7 +62,7 @@ use nalgebra::Vector3;
 use rayon::prelude::*;
 use sheet::{ring_velocity, Sheet};
 use std::collections::VecDeque;
-use tree::{PointTree, SegmentTree};
+use tree::{Near, PointTree, SegmentTree};
 
 /// Where the vorticity shed over the last step sits: this share of the step's travel at the
 /// freestream behind the surface's trailing edge (Katz & Plotkin, §13.7–13.8: 0.2–0.3 of
@@ -727,7 +727,9 @@ impl<M: Motion> UnsteadyLattice<M> {
         let field = |points: &[Vector3<f64>]| {
             let mut v = sheet.velocities(points, core2);
             if let Some(far) = &self.far {
-                for (v, u) in v.iter_mut().zip(far.velocities_grouped(points, core2, far.theta())) {
+                for (v, u) in
+                    v.iter_mut().zip(far.velocities_at(&PointTree::new(points), core2, far.theta(), Near::Double))
+                {
                     *v += u;
                 }
             }
@@ -782,18 +784,24 @@ impl<M: Motion> UnsteadyLattice<M> {
     /// its newest row ([`Self::free_vertices`]): by the wake's tree where one is set, the
     /// vertices as a tree of their own; `symmetric` as [`Self::is_symmetric`] says.
     fn free_wake_flow(&self, core2: f64, symmetric: bool) -> Vec<Vector3<f64>> {
-        // The surfaces and the near wake in a tree of their own; the far wake's tree is the step's.
+        // The surfaces and the near wake in a tree of their own, its near field in double
+        // precision (the newest vertices sit within the core of the surfaces' side edges); the far
+        // wake's tree is the step's, its near field in single precision.
         let sheet = self.near_sheet(true);
         let theta = self.options.roll_up_tree.or(self.options.wake_tree);
         let field = |points: &[Vector3<f64>]| {
             // One tree of the targets for both source trees.
             let tree = (theta.is_some() || self.far.is_some()).then(|| PointTree::new(points));
             let mut v = match (theta, &tree) {
-                (Some(theta), Some(tree)) => SegmentTree::new(&sheet, theta).velocities_at(tree, core2, theta),
+                (Some(theta), Some(tree)) => {
+                    SegmentTree::new(&sheet, theta).velocities_at(tree, core2, theta, Near::Double)
+                }
                 _ => sheet.velocities(points, core2),
             };
             if let (Some(far), Some(tree)) = (&self.far, &tree) {
-                for (v, u) in v.iter_mut().zip(far.velocities_at(tree, core2, theta.unwrap_or(far.theta()))) {
+                for (v, u) in
+                    v.iter_mut().zip(far.velocities_at(tree, core2, theta.unwrap_or(far.theta()), Near::Single))
+                {
                     *v += u;
                 }
             }

@@ -17,14 +17,16 @@
 //! evaluated exactly, with the core.
 //!
 //! Many targets at once (a free wake's own vertices) go into a tree of their own, and the two trees
-//! are walked together ([`SegmentTree::velocities_grouped`]): a source node is taken whole for a
+//! are walked together ([`SegmentTree::velocities_at`]): a source node is taken whole for a
 //! whole target node where the sum of their radii is below θ times their distance, its field and
 //! that field's gradient at the target node's centre handed down the node's subtree as a
-//! first-order expansion.
+//! first-order expansion. A roll-up's leaf-against-leaf sums may run in single precision from the
+//! source leaf's centre ([`Near::Single`]).
 
 use super::sheet::Sheet;
 use crate::biot_savart::{reciprocal, segment_relative};
 use crate::kernel::segment_lane_own_ends;
+
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 
@@ -56,7 +58,24 @@ pub(crate) struct SegmentTree {
     segments: Vec<Segment>,
     /// The nodes as the walks read them, root first, each left subtree before its right.
     nodes: Vec<Packed>,
+    /// Each segment's ends from its leaf's centre and its strength over 4π, in single precision:
+    /// what a near field in [`Near::Single`] reads.
+    single: Vec<[f32; 8]>,
     theta: f64,
+}
+
+/// The precision of a grouped walk's near field (leaf against leaf).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Near {
+    /// Double precision throughout.
+    Double,
+    /// Single precision from the leaf's centre, eight targets a vector, each source leaf's sum
+    /// added in double precision: for a free wake's roll-up against its far wake, whose
+    /// velocities move vertices by a step's share (rounding of 1e-7 of a leaf's share, far below
+    /// the walk's own error at θ = 1). Not for targets within a small core of the sources' lines
+    /// (the newest wake vertices by the surfaces' side edges), where the velocity depends on the
+    /// distance to the line to its last digits.
+    Single,
 }
 
 /// A grouped walk's squared core and squared opening angle.
@@ -64,6 +83,7 @@ pub(crate) struct SegmentTree {
 struct Walk {
     core2: f64,
     theta2: f64,
+    near: Near,
 }
 
 /// A node as the walks read it: its sphere and its children, or (`leaf`) its segments' range,
@@ -103,7 +123,7 @@ impl SegmentTree {
         if !segments.is_empty() {
             build(&segments, 0, LEAF, 0, &mut nodes);
         }
-        let nodes = nodes
+        let nodes: Vec<Packed> = nodes
             .par_iter()
             .map(|n| {
                 let (first, second, leaf) = match n.children {
@@ -113,7 +133,24 @@ impl SegmentTree {
                 Packed { centre: n.centre, radius: n.radius, first, second, leaf, element: n.element, moment: n.first }
             })
             .collect();
-        Self { segments, nodes, theta }
+        // Leaves are consecutive ranges of the order, in the nodes' pre-order.
+        let leaves: Vec<&Packed> = nodes.iter().filter(|n| n.leaf).collect();
+        let mut single = vec![[0.0f32; 8]; segments.len()];
+        let mut rest = single.as_mut_slice();
+        let mut parts = Vec::with_capacity(leaves.len());
+        for node in &leaves {
+            let (part, tail) = std::mem::take(&mut rest).split_at_mut((node.second - node.first) as usize);
+            parts.push((*node, part));
+            rest = tail;
+        }
+        parts.into_par_iter().for_each(|(node, part)| {
+            let c = node.centre;
+            for ((a, b, g), out) in segments[node.first as usize..node.second as usize].iter().zip(part) {
+                let (a, b) = (a - c, b - c);
+                *out = [a.x, a.y, a.z, b.x, b.y, b.z, g * FOUR_PI_INV, 0.0].map(|v| v as f32);
+            }
+        });
+        Self { segments, nodes, single, theta }
     }
 
     /// The opening angle [`Self::velocities`] walks the tree with.
@@ -156,29 +193,27 @@ impl SegmentTree {
         v
     }
 
-    /// [`Self::velocities`] at many targets at once, as a tree of their own: a target node and a
-    /// source node interact whole where the sum of their radii is below θ times the distance of
-    /// their centres, the source's field expanded to first order about the target node's centre
-    /// (its error falls as θ² from both sides). For targets by the ten thousand, such as a free
-    /// wake's own vertices: the walk is shared by a node's targets, and its near field goes four
-    /// targets at a time through a kernel in the processor's widest vectors.
-    pub(crate) fn velocities_grouped(&self, targets: &[Vector3<f64>], core2: f64, theta: f64) -> Vec<Vector3<f64>> {
-        if self.nodes.is_empty() {
-            return vec![Vector3::zeros(); targets.len()];
-        }
-        self.velocities_at(&PointTree::new(targets), core2, theta)
-    }
-
-    /// [`Self::velocities_grouped`] at targets already in a tree: one point tree serves every
-    /// source tree the targets see.
-    pub(crate) fn velocities_at(&self, points: &PointTree<'_>, core2: f64, theta: f64) -> Vec<Vector3<f64>> {
+    /// [`Self::velocities`] at many targets at once, as a tree of their own (`points`: one point
+    /// tree serves every source tree the targets see): a target node and a source node interact
+    /// whole where the sum of their radii is below θ times the distance of their centres, the
+    /// source's field expanded to first order about the target node's centre (its error falls as
+    /// θ² from both sides). For targets by the thousand, such as a free wake's own vertices: the
+    /// walk is shared by a node's targets, and its near field goes eight targets at a time through
+    /// a kernel in the processor's widest vectors, in the precision `near` says.
+    pub(crate) fn velocities_at(
+        &self,
+        points: &PointTree<'_>,
+        core2: f64,
+        theta: f64,
+        near: Near,
+    ) -> Vec<Vector3<f64>> {
         let mut out = vec![Vector3::zeros(); points.points.len()];
         if self.nodes.is_empty() || points.nodes.is_empty() {
             return out;
         }
         let mut sorted = vec![Vector3::zeros(); out.len()];
         let local = Local { centre: points.nodes[0].centre, value: Vector3::zeros(), gradient: Matrix3::zeros() };
-        self.descend(points, 0, vec![0], local, &mut sorted, Walk { core2, theta2: theta * theta });
+        self.descend(points, 0, vec![0], local, &mut sorted, Walk { core2, theta2: theta * theta, near });
         for (&k, v) in points.order.iter().zip(sorted) {
             out[k as usize] = v;
         }
@@ -197,7 +232,7 @@ impl SegmentTree {
         out: &mut [Vector3<f64>],
         walk: Walk,
     ) {
-        let Walk { core2, theta2 } = walk;
+        let Walk { core2, theta2, near } = walk;
         let node = &points.nodes[t];
         let mut local = local.moved_to(node.centre);
         let (mut deeper, mut direct) = (Vec::new(), Vec::new());
@@ -214,7 +249,7 @@ impl SegmentTree {
             }
             match (source.leaf, node.children.is_some()) {
                 // Both leaves: segment by segment.
-                (true, false) => direct.push(source.first as usize..source.second as usize),
+                (true, false) => direct.push(s),
                 // The target node is the larger (or the source a leaf): its children look again.
                 (true, true) => deeper.push(s),
                 (false, true) if node.radius > source.radius => deeper.push(s),
@@ -242,8 +277,11 @@ impl SegmentTree {
                     *p = points.points[k as usize];
                 }
                 let targets = &targets[..node.targets.len()];
-                let near =
-                    pulp::Arch::new().dispatch(LeafOp { targets, segments: &self.segments, direct: &direct, core2 });
+                let op = LeafOp { targets, tree: self, direct: &direct, core2 };
+                let near = match near {
+                    Near::Double => pulp::Arch::new().dispatch(op),
+                    Near::Single => pulp::Arch::new().dispatch(SingleLeafOp(op)),
+                };
                 for (l, v) in out.iter_mut().enumerate() {
                     let p = targets[l];
                     *v = local.value
@@ -417,14 +455,15 @@ impl Local {
 }
 
 /// Targets in a leaf of the point tree: one pass of the near-field kernel.
-const TARGET_LEAF: usize = 4;
+const TARGET_LEAF: usize = 8;
 
-/// The velocity the segments of the ranges `direct` induce at up to [`TARGET_LEAF`] targets, as
-/// pulp's operation: compiled for the processor's widest vectors.
+/// The velocity the segments of the source leaves `direct` induce at up to [`TARGET_LEAF`]
+/// targets, as pulp's operation: compiled for the processor's widest vectors.
+#[derive(Clone, Copy)]
 struct LeafOp<'a> {
     targets: &'a [Vector3<f64>],
-    segments: &'a [Segment],
-    direct: &'a [std::ops::Range<usize>],
+    tree: &'a SegmentTree,
+    direct: &'a [u32],
     core2: f64,
 }
 
@@ -437,19 +476,32 @@ impl pulp::WithSimd for LeafOp<'_> {
     }
 }
 
+/// [`LeafOp`] in [`Near::Single`].
+struct SingleLeafOp<'a>(LeafOp<'a>);
+
+impl pulp::WithSimd for SingleLeafOp<'_> {
+    type Output = [[f64; TARGET_LEAF]; 3];
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
+        single_leaf_lanes(self.0)
+    }
+}
+
 /// [`LeafOp`]'s body: the targets in lanes, one segment at a time (no closures: a closure is
 /// compiled on its own, without the dispatch's features). Missing lanes repeat the last target.
 #[inline(always)]
 fn leaf_lanes(op: LeafOp<'_>) -> [[f64; TARGET_LEAF]; 3] {
-    let LeafOp { targets, segments, direct, core2 } = op;
+    let LeafOp { targets, tree, direct, core2 } = op;
     let mut p = [[0.0; TARGET_LEAF]; 3];
     for l in 0..TARGET_LEAF {
         let t = targets[l.min(targets.len() - 1)];
         (p[0][l], p[1][l], p[2][l]) = (t.x, t.y, t.z);
     }
     let mut sum = [[0.0; TARGET_LEAF]; 3];
-    for range in direct {
-        for (a, b, g) in &segments[range.clone()] {
+    for &leaf in direct {
+        let node = &tree.nodes[leaf as usize];
+        for (a, b, g) in &tree.segments[node.first as usize..node.second as usize] {
             let g = g * FOUR_PI_INV;
             for l in 0..TARGET_LEAF {
                 let r1 = [p[0][l] - a.x, p[1][l] - a.y, p[2][l] - a.z];
@@ -462,6 +514,41 @@ fn leaf_lanes(op: LeafOp<'_>) -> [[f64; TARGET_LEAF]; 3] {
         }
     }
     sum
+}
+
+/// [`leaf_lanes`] in single precision: the targets and segments from each source leaf's centre,
+/// the leaf's sum carried into double precision.
+#[inline(always)]
+fn single_leaf_lanes(op: LeafOp<'_>) -> [[f64; TARGET_LEAF]; 3] {
+    let LeafOp { targets, tree, direct, core2 } = op;
+    let core2 = core2 as f32;
+    let mut total = [[0.0f64; TARGET_LEAF]; 3];
+    for &leaf in direct {
+        let node = &tree.nodes[leaf as usize];
+        let c = node.centre;
+        let mut p = [[0.0f32; TARGET_LEAF]; 3];
+        for l in 0..TARGET_LEAF {
+            let t = targets[l.min(targets.len() - 1)];
+            (p[0][l], p[1][l], p[2][l]) = ((t.x - c.x) as f32, (t.y - c.y) as f32, (t.z - c.z) as f32);
+        }
+        let mut sum = [[0.0f32; TARGET_LEAF]; 3];
+        for s in &tree.single[node.first as usize..node.second as usize] {
+            for l in 0..TARGET_LEAF {
+                let r1 = [p[0][l] - s[0], p[1][l] - s[1], p[2][l] - s[2]];
+                let r2 = [p[0][l] - s[3], p[1][l] - s[4], p[2][l] - s[5]];
+                let v = segment_lane_own_ends(r1, r2, core2, s[6]);
+                sum[0][l] += v[0];
+                sum[1][l] += v[1];
+                sum[2][l] += v[2];
+            }
+        }
+        for (t, s) in total.iter_mut().zip(&sum) {
+            for (t, s) in t.iter_mut().zip(s) {
+                *t += f64::from(*s);
+            }
+        }
+    }
+    total
 }
 
 /// Target nodes with more targets than this descend their two halves side by side.
@@ -570,7 +657,7 @@ mod tests {
         let scale = exact.iter().fold(0.0f64, |m, v| m.max(v.norm()));
         let error = |theta: f64| {
             let tree = SegmentTree::new(&sheet, theta);
-            let grouped = tree.velocities_grouped(&targets, 1e-4, theta);
+            let grouped = tree.velocities_at(&PointTree::new(&targets), 1e-4, theta, Near::Double);
             grouped.iter().zip(&exact).fold(0.0f64, |m, (a, b)| m.max((a - b).norm())) / scale
         };
         // Of the largest velocity; measured 9.4e-6, 1.1e-3, 6.2e-3, 2.6e-2 and 8.0e-2 at θ = 0.1,
@@ -579,6 +666,26 @@ mod tests {
         assert!(e[0] < 1e-13, "{e:?}");
         assert!(e.windows(2).all(|w| w[0] <= w[1]), "{e:?}");
         assert!(e[1] < 3e-5 && e[2] < 3e-3 && e[3] < 1.5e-2 && e[4] < 6e-2 && e[5] < 0.2, "{e:?}");
+    }
+
+    /// The single-precision near field is the double one to single precision's rounding, with
+    /// every node opened (all near field) and at the roll-up's θ = 1; a target on a segment's end
+    /// (a free wake's own vertex) gets nothing from it in either.
+    #[test]
+    fn the_single_precision_near_field_is_the_double_to_its_rounding() {
+        let sheet = sheet(60, 16);
+        let mut targets = sheet.vertices.clone();
+        targets.extend((0..200).map(|k| Vector3::new(0.1 * k as f64 - 1.0, 0.37 * (k % 11) as f64 - 2.0, 0.3)));
+        let points = PointTree::new(&targets);
+        for (theta, bound) in [(0.0, 1e-6), (1.0, 1e-6)] {
+            let tree = SegmentTree::new(&sheet, theta);
+            let double = tree.velocities_at(&points, 1e-4, theta, Near::Double);
+            let single = tree.velocities_at(&points, 1e-4, theta, Near::Single);
+            let scale = double.iter().fold(0.0f64, |m, v| m.max(v.norm()));
+            let error = double.iter().zip(&single).fold(0.0f64, |m, (a, b)| m.max((a - b).norm())) / scale;
+            // Measured 1.6e-7 at both.
+            assert!(error < bound && error > 0.0, "θ = {theta}: {error}");
+        }
     }
 
     #[test]
