@@ -124,9 +124,9 @@ pub(crate) fn segment_lane(r1: [f64; 3], i1: f64, r2: [f64; 3], i2: f64, core2: 
 /// $\mathbf d\cdot(\mathbf r_1/r_1 - \mathbf r_2/r_2) = (r_1 + r_2)(r_1r_2 - \mathbf r_1\cdot\mathbf r_2)/(r_1r_2)$. Beside the
 /// segment ($\mathbf r_1\cdot\mathbf r_2 < 0$) the last factor is taken as it stands; beyond its ends,
 /// where it is a difference of nearly equal numbers, as $|\mathbf c|^2/(r_1r_2 + \mathbf r_1\cdot\mathbf r_2)$.
-/// The difference form loses all its digits at a target near the line of a segment of its own
-/// row, which in single precision, with a small core, gave velocities of a few per cent of a
-/// segment's (the lift of a free wake 2 % off). A lane costs two roots and one division.
+/// The difference form loses its digits at a target near a segment's line beyond its ends (a
+/// wake vertex by the line of its own row), the more so in single precision. A lane costs two
+/// roots and one division.
 #[inline(always)]
 pub(crate) fn segment_lane_own_ends<T: Real>(r1: [T; 3], r2: [T; 3], core2: T, strength: T) -> [T; 3] {
     let (c, _, denominator) = lane_geometry(r1, r2, core2);
@@ -171,23 +171,21 @@ pub(crate) trait Real:
     fn sqrt(self) -> Self;
 }
 
-impl Real for f64 {
-    const ZERO: Self = 0.0;
-    const ONE: Self = 1.0;
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        f64::sqrt(self)
-    }
+/// [`Real`] for a primitive float.
+macro_rules! real {
+    ($($t:ty),*) => {$(
+        impl Real for $t {
+            const ZERO: Self = 0.0;
+            const ONE: Self = 1.0;
+            #[inline(always)]
+            fn sqrt(self) -> Self {
+                <$t>::sqrt(self)
+            }
+        }
+    )*};
 }
 
-impl Real for f32 {
-    const ZERO: Self = 0.0;
-    const ONE: Self = 1.0;
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        f32::sqrt(self)
-    }
-}
+real!(f32, f64);
 
 /// `out += sign · v` of the unit semi-infinite vortex from `a` along +x.
 #[inline(always)]

@@ -717,7 +717,16 @@ impl<M: Motion> UnsteadyLattice<M> {
                 far.add(&rows, |r, j| wake.strengths[NEAR_ROWS + r][j], &[]);
             }
         }
-        (!far.segments.is_empty()).then(|| SegmentTree::new(&far, theta))
+        // A free wake's roll-up walks it in single precision.
+        let free = self.options.wake == WakeModel::Free;
+        (!far.segments.is_empty()).then(|| {
+            let tree = SegmentTree::new(&far, theta);
+            if free {
+                tree.with_single()
+            } else {
+                tree
+            }
+        })
     }
 
     /// The velocity the wake rings older than the newest row induce at `targets`.
@@ -789,23 +798,20 @@ impl<M: Motion> UnsteadyLattice<M> {
         // wake's tree is the step's, its near field in single precision.
         let sheet = self.near_sheet(true);
         let theta = self.options.roll_up_tree.or(self.options.wake_tree);
-        let field = |points: &[Vector3<f64>]| {
-            // One tree of the targets for both source trees.
-            let tree = (theta.is_some() || self.far.is_some()).then(|| PointTree::new(points));
-            let mut v = match (theta, &tree) {
-                (Some(theta), Some(tree)) => {
-                    SegmentTree::new(&sheet, theta).velocities_at(tree, core2, theta, Near::Double)
+        let field = |points: &[Vector3<f64>]| match theta {
+            Some(theta) => {
+                // One tree of the targets for both source trees (a far wake's tree is built only
+                // with `wake_tree`, so only with a θ).
+                let tree = PointTree::new(points);
+                let mut v = SegmentTree::new(&sheet, theta).velocities_at(&tree, core2, theta, Near::Double);
+                if let Some(far) = &self.far {
+                    for (v, u) in v.iter_mut().zip(far.velocities_at(&tree, core2, theta, Near::Single)) {
+                        *v += u;
+                    }
                 }
-                _ => sheet.velocities(points, core2),
-            };
-            if let (Some(far), Some(tree)) = (&self.far, &tree) {
-                for (v, u) in
-                    v.iter_mut().zip(far.velocities_at(tree, core2, theta.unwrap_or(far.theta()), Near::Single))
-                {
-                    *v += u;
-                }
+                v
             }
-            v
+            None => sheet.velocities(points, core2),
         };
         let targets = self.free_vertices();
         if symmetric {

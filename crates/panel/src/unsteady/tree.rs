@@ -26,7 +26,6 @@
 use super::sheet::Sheet;
 use crate::biot_savart::{reciprocal, segment_relative};
 use crate::kernel::segment_lane_own_ends;
-
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 
@@ -58,9 +57,9 @@ pub(crate) struct SegmentTree {
     segments: Vec<Segment>,
     /// The nodes as the walks read them, root first, each left subtree before its right.
     nodes: Vec<Packed>,
-    /// Each segment's ends from its leaf's centre and its strength over 4π, in single precision:
-    /// what a near field in [`Near::Single`] reads.
-    single: Vec<[f32; 8]>,
+    /// Each segment's ends from its leaf's centre and its strength over 4π, in single precision,
+    /// if [`Self::with_single`] made them: what a near field in [`Near::Single`] reads.
+    single: Option<Vec<[f32; 8]>>,
     theta: f64,
 }
 
@@ -133,16 +132,21 @@ impl SegmentTree {
                 Packed { centre: n.centre, radius: n.radius, first, second, leaf, element: n.element, moment: n.first }
             })
             .collect();
+        Self { segments, nodes, single: None, theta }
+    }
+
+    /// The tree with the single-precision copy of its segments a walk in [`Near::Single`] reads.
+    pub(crate) fn with_single(mut self) -> Self {
         // Leaves are consecutive ranges of the order, in the nodes' pre-order.
-        let leaves: Vec<&Packed> = nodes.iter().filter(|n| n.leaf).collect();
-        let mut single = vec![[0.0f32; 8]; segments.len()];
+        let mut single = vec![[0.0f32; 8]; self.segments.len()];
         let mut rest = single.as_mut_slice();
-        let mut parts = Vec::with_capacity(leaves.len());
-        for node in &leaves {
+        let mut parts = Vec::new();
+        for node in self.nodes.iter().filter(|n| n.leaf) {
             let (part, tail) = std::mem::take(&mut rest).split_at_mut((node.second - node.first) as usize);
-            parts.push((*node, part));
+            parts.push((node, part));
             rest = tail;
         }
+        let segments = &self.segments;
         parts.into_par_iter().for_each(|(node, part)| {
             let c = node.centre;
             for ((a, b, g), out) in segments[node.first as usize..node.second as usize].iter().zip(part) {
@@ -150,7 +154,8 @@ impl SegmentTree {
                 *out = [a.x, a.y, a.z, b.x, b.y, b.z, g * FOUR_PI_INV, 0.0].map(|v| v as f32);
             }
         });
-        Self { segments, nodes, single, theta }
+        self.single = Some(single);
+        self
     }
 
     /// The opening angle [`Self::velocities`] walks the tree with.
@@ -199,7 +204,8 @@ impl SegmentTree {
     /// source's field expanded to first order about the target node's centre (its error falls as
     /// θ² from both sides). For targets by the thousand, such as a free wake's own vertices: the
     /// walk is shared by a node's targets, and its near field goes eight targets at a time through
-    /// a kernel in the processor's widest vectors, in the precision `near` says.
+    /// a kernel in the processor's widest vectors, in the precision `near` says ([`Near::Single`]
+    /// on a tree without [`Self::with_single`]'s copy runs in double precision).
     pub(crate) fn velocities_at(
         &self,
         points: &PointTree<'_>,
@@ -278,9 +284,9 @@ impl SegmentTree {
                 }
                 let targets = &targets[..node.targets.len()];
                 let op = LeafOp { targets, tree: self, direct: &direct, core2 };
-                let near = match near {
-                    Near::Double => pulp::Arch::new().dispatch(op),
-                    Near::Single => pulp::Arch::new().dispatch(SingleLeafOp(op)),
+                let near = match (near, &self.single) {
+                    (Near::Single, Some(single)) => pulp::Arch::new().dispatch(SingleLeafOp { op, single }),
+                    _ => pulp::Arch::new().dispatch(op),
                 };
                 for (l, v) in out.iter_mut().enumerate() {
                     let p = targets[l];
@@ -476,15 +482,18 @@ impl pulp::WithSimd for LeafOp<'_> {
     }
 }
 
-/// [`LeafOp`] in [`Near::Single`].
-struct SingleLeafOp<'a>(LeafOp<'a>);
+/// [`LeafOp`] in [`Near::Single`], reading the tree's single-precision segments.
+struct SingleLeafOp<'a> {
+    op: LeafOp<'a>,
+    single: &'a [[f32; 8]],
+}
 
 impl pulp::WithSimd for SingleLeafOp<'_> {
     type Output = [[f64; TARGET_LEAF]; 3];
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
-        single_leaf_lanes(self.0)
+        single_leaf_lanes(self)
     }
 }
 
@@ -519,8 +528,8 @@ fn leaf_lanes(op: LeafOp<'_>) -> [[f64; TARGET_LEAF]; 3] {
 /// [`leaf_lanes`] in single precision: the targets and segments from each source leaf's centre,
 /// the leaf's sum carried into double precision.
 #[inline(always)]
-fn single_leaf_lanes(op: LeafOp<'_>) -> [[f64; TARGET_LEAF]; 3] {
-    let LeafOp { targets, tree, direct, core2 } = op;
+fn single_leaf_lanes(op: SingleLeafOp<'_>) -> [[f64; TARGET_LEAF]; 3] {
+    let SingleLeafOp { op: LeafOp { targets, tree, direct, core2 }, single } = op;
     let core2 = core2 as f32;
     let mut total = [[0.0f64; TARGET_LEAF]; 3];
     for &leaf in direct {
@@ -532,7 +541,7 @@ fn single_leaf_lanes(op: LeafOp<'_>) -> [[f64; TARGET_LEAF]; 3] {
             (p[0][l], p[1][l], p[2][l]) = ((t.x - c.x) as f32, (t.y - c.y) as f32, (t.z - c.z) as f32);
         }
         let mut sum = [[0.0f32; TARGET_LEAF]; 3];
-        for s in &tree.single[node.first as usize..node.second as usize] {
+        for s in &single[node.first as usize..node.second as usize] {
             for l in 0..TARGET_LEAF {
                 let r1 = [p[0][l] - s[0], p[1][l] - s[1], p[2][l] - s[2]];
                 let r2 = [p[0][l] - s[3], p[1][l] - s[4], p[2][l] - s[5]];
@@ -554,12 +563,9 @@ fn single_leaf_lanes(op: LeafOp<'_>) -> [[f64; TARGET_LEAF]; 3] {
 /// Target nodes with more targets than this descend their two halves side by side.
 const PARALLEL_TARGETS: usize = 1024;
 
-/// A node of the targets' tree: its box and bounding sphere, its children, its targets in the
-/// tree's order.
+/// A node of the targets' tree: its bounding sphere, its children, its targets in the tree's order.
 #[derive(Debug, Clone)]
 struct PointNode {
-    low: Vector3<f64>,
-    high: Vector3<f64>,
     centre: Vector3<f64>,
     radius: f64,
     children: Option<[usize; 2]>,
@@ -587,31 +593,30 @@ impl<'a> PointTree<'a> {
 }
 
 /// The nodes over `order[..]` (starting at `start` in the tree's order) into `nodes`, root first;
-/// returns the root's index. A parent's box is its children's together: each target is read once.
-fn point_nodes(points: &[Vector3<f64>], order: &[u32], start: usize, nodes: &mut Vec<PointNode>) -> usize {
+/// returns the root's index and its box. A parent's box is its children's together: each target
+/// is read once.
+fn point_nodes(
+    points: &[Vector3<f64>],
+    order: &[u32],
+    start: usize,
+    nodes: &mut Vec<PointNode>,
+) -> (usize, Vector3<f64>, Vector3<f64>) {
     let index = nodes.len();
     let targets = start..start + order.len();
-    let empty = (Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY));
-    nodes.push(PointNode {
-        low: empty.0,
-        high: empty.1,
-        centre: Vector3::zeros(),
-        radius: 0.0,
-        children: None,
-        targets,
-    });
+    nodes.push(PointNode { centre: Vector3::zeros(), radius: 0.0, children: None, targets });
     let (low, high) = if order.len() > TARGET_LEAF {
         let middle = order.len() / 2;
-        let a = point_nodes(points, &order[..middle], start, nodes);
-        let b = point_nodes(points, &order[middle..], start + middle, nodes);
+        let (a, low_a, high_a) = point_nodes(points, &order[..middle], start, nodes);
+        let (b, low_b, high_b) = point_nodes(points, &order[middle..], start + middle, nodes);
         nodes[index].children = Some([a, b]);
-        (nodes[a].low.inf(&nodes[b].low), nodes[a].high.sup(&nodes[b].high))
+        (low_a.inf(&low_b), high_a.sup(&high_b))
     } else {
+        let empty = (Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY));
         order.iter().fold(empty, |(low, high), &k| (low.inf(&points[k as usize]), high.sup(&points[k as usize])))
     };
     let node = &mut nodes[index];
-    (node.low, node.high, node.centre, node.radius) = (low, high, (low + high) / 2.0, (high - low).norm() / 2.0);
-    index
+    (node.centre, node.radius) = ((low + high) / 2.0, (high - low).norm() / 2.0);
+    (index, low, high)
 }
 
 #[cfg(test)]
@@ -669,8 +674,8 @@ mod tests {
     }
 
     /// The single-precision near field is the double one to single precision's rounding, with
-    /// every node opened (all near field) and at the roll-up's θ = 1; a target on a segment's end
-    /// (a free wake's own vertex) gets nothing from it in either.
+    /// every node opened (all near field) and at the roll-up's θ = 1, at the sheet's own vertices
+    /// (a free wake's targets) and at points above it.
     #[test]
     fn the_single_precision_near_field_is_the_double_to_its_rounding() {
         let sheet = sheet(60, 16);
@@ -678,7 +683,7 @@ mod tests {
         targets.extend((0..200).map(|k| Vector3::new(0.1 * k as f64 - 1.0, 0.37 * (k % 11) as f64 - 2.0, 0.3)));
         let points = PointTree::new(&targets);
         for (theta, bound) in [(0.0, 1e-6), (1.0, 1e-6)] {
-            let tree = SegmentTree::new(&sheet, theta);
+            let tree = SegmentTree::new(&sheet, theta).with_single();
             let double = tree.velocities_at(&points, 1e-4, theta, Near::Double);
             let single = tree.velocities_at(&points, 1e-4, theta, Near::Single);
             let scale = double.iter().fold(0.0f64, |m, v| m.max(v.norm()));
