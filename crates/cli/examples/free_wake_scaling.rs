@@ -4,7 +4,7 @@
 //!
 //! ```text
 //! cargo run --release -p morph-dynamics-cli --example free_wake_scaling -- \
-//!     [--steps 2000] [--wake-tree 0.1] [--roll-up-tree 1.0] [--out DIR]
+//!     [--steps 2000] [--wake-tree 0.15] [--roll-up-tree 1.0] [--out DIR]
 //! ```
 //!
 //! Writes `DIR/steps.csv` (`step,wake_rings,step_s,elapsed_s,CL,CDi`) and
@@ -22,7 +22,7 @@ use std::time::Instant;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (mut steps, mut wake_tree, mut roll_up, mut out) =
-        (2000usize, 0.1, 1.0, PathBuf::from("target/free_wake_scaling"));
+        (2000usize, 0.15, 1.0, PathBuf::from("target/free_wake_scaling"));
     let mut args = std::env::args().skip(1);
     while let Some(flag) = args.next() {
         let mut value = || args.next().ok_or_else(|| format!("{flag} needs a value"));

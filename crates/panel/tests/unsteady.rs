@@ -504,8 +504,9 @@ impl Motion for Unknown {
 }
 
 /// Surfaces that stand still keep their one factorisation with a free wake too (the newest wake
-/// row sits where the kinematic velocity puts it, Katz & Plotkin §13.8): the loads are those of
-/// assembling and factorising every step, to 1e-10 of the largest; and a symmetric wing's wake,
+/// row sits where the kinematic velocity puts it, Katz & Plotkin §13.8), and the loads' near
+/// field from its stored influences: the loads are those of assembling and factorising every
+/// step and summing the near field over the segments, to 1e-10 of the largest; and a symmetric wing's wake,
 /// rolled up by the tree, stays its own mirror image to the last bit.
 #[test]
 fn a_stationary_free_wake_keeps_one_factorisation_and_its_symmetry() {

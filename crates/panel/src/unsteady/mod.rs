@@ -62,7 +62,7 @@ use nalgebra::Vector3;
 use rayon::prelude::*;
 use sheet::{ring_velocity, Sheet};
 use std::collections::VecDeque;
-use tree::{Near, PointTree, SegmentTree};
+use tree::{Expansion, Near, PointTree, SegmentTree};
 
 /// Where the vorticity shed over the last step sits: this share of the step's travel at the
 /// freestream behind the surface's trailing edge (Katz & Plotkin, §13.7–13.8: 0.2–0.3 of
@@ -115,7 +115,8 @@ pub struct UvlmOptions {
     /// every segment directly. Applies to the old wake's velocity at the surfaces (a prescribed
     /// wake behind still surfaces stores its influences instead; one kept whole behind moving
     /// surfaces goes into tree blocks carried with the flow; otherwise the newest 8 rows
-    /// are summed directly and the older go into one tree) and, for a free wake without
+    /// are summed directly and the older go into one tree, each cluster taken at each surface
+    /// point to second order, its error falling as θ³) and, for a free wake without
     /// [`UvlmOptions::roll_up_tree`], to every ring's velocity at the wake's vertices.
     pub wake_tree: Option<f64>,
     /// A free wake's roll-up, every ring's velocity at the wake's own vertices, by a tree opened at
@@ -270,6 +271,11 @@ impl Wake {
     }
 }
 
+/// The corners, in turning order, of the rings between two rows of vertices.
+fn row_rings(front: &[Vector3<f64>], back: &[Vector3<f64>]) -> Vec<[Vector3<f64>; 4]> {
+    (0..front.len() - 1).map(|j| [front[j], front[j + 1], back[j + 1], back[j]]).collect()
+}
+
 /// For each target on the left (y < 0) whose mirror image is a target on the right, that target;
 /// `None` for every other (matched within `tolerance`).
 fn mirror_partners(targets: &[Vector3<f64>], tolerance: f64) -> Vec<Option<usize>> {
@@ -302,6 +308,31 @@ struct WakeCache {
     bytes: u64,
 }
 
+/// The velocity every surface ring and newest wake ring induces at unit strength at the force
+/// points the loads evaluate, kept while the surfaces stand still (the newest wake row, placed
+/// by the kinematic velocity, then stays where it is too): the loads' near field is then a
+/// product with the strengths, not a sum over the segments. A trailing-edge ring's column holds
+/// its newest wake ring too, which carries its strength; the edge they share cancels between
+/// them, as the sheet leaves both out.
+#[derive(Debug, Clone, Default)]
+struct NearInfluence {
+    /// The points it holds, in order (with a mirror image, one of each pair); none if it would
+    /// take more memory than allowed.
+    points: Vec<Vector3<f64>>,
+    /// Point by point, each ring's velocity at unit strength.
+    velocity: Vec<Vector3<f64>>,
+}
+
+impl NearInfluence {
+    /// The velocity at each point of rings of strengths `gamma`.
+    fn velocities(&self, gamma: &[f64]) -> Vec<Vector3<f64>> {
+        self.velocity
+            .par_chunks(gamma.len())
+            .map(|row| row.iter().zip(gamma).fold(Vector3::zeros(), |v, (u, g)| v + u * *g))
+            .collect()
+    }
+}
+
 /// The unsteady vortex lattice of a [`Motion`].
 #[derive(Debug, Clone)]
 pub struct UnsteadyLattice<M: Motion> {
@@ -322,6 +353,9 @@ pub struct UnsteadyLattice<M: Motion> {
     /// For a rigid motion, the newest wake rings' columns of the factorised matrix.
     shed: Option<Mat<f64>>,
     cache: Option<WakeCache>,
+    /// Surfaces that stand still: the loads' near field per unit strength, built at the first
+    /// loads.
+    near_influence: std::sync::OnceLock<NearInfluence>,
     factorisations: usize,
     /// The prescribed wake's far field with [`UvlmOptions::wake_tree`]: trees of blocks of old
     /// rows, built once and carried with the freestream, and how many of each wake's oldest ring
@@ -411,6 +445,7 @@ impl<M: Motion> UnsteadyLattice<M> {
             lu: None,
             shed: None,
             cache,
+            near_influence: std::sync::OnceLock::new(),
             factorisations: 0,
             forest: Vec::new(),
             in_blocks: vec![0; surfaces],
@@ -736,9 +771,13 @@ impl<M: Motion> UnsteadyLattice<M> {
         let field = |points: &[Vector3<f64>]| {
             let mut v = sheet.velocities(points, core2);
             if let Some(far) = &self.far {
-                for (v, u) in
-                    v.iter_mut().zip(far.velocities_at(&PointTree::new(points), core2, far.theta(), Near::Double))
-                {
+                for (v, u) in v.iter_mut().zip(far.velocities_at(
+                    &PointTree::new(points),
+                    core2,
+                    far.theta(),
+                    Near::Double,
+                    Expansion::EachTarget,
+                )) {
                     *v += u;
                 }
             }
@@ -803,9 +842,12 @@ impl<M: Motion> UnsteadyLattice<M> {
                 // One tree of the targets for both source trees (a far wake's tree is built only
                 // with `wake_tree`, so only with a θ).
                 let tree = PointTree::new(points);
-                let mut v = SegmentTree::new(&sheet, theta).velocities_at(&tree, core2, theta, Near::Double);
+                let mut v =
+                    SegmentTree::new(&sheet, theta).velocities_at(&tree, core2, theta, Near::Double, Expansion::Shared);
                 if let Some(far) = &self.far {
-                    for (v, u) in v.iter_mut().zip(far.velocities_at(&tree, core2, theta, Near::Single)) {
+                    for (v, u) in
+                        v.iter_mut().zip(far.velocities_at(&tree, core2, theta, Near::Single, Expansion::Shared))
+                    {
                         *v += u;
                     }
                 }
@@ -952,6 +994,35 @@ impl<M: Motion> UnsteadyLattice<M> {
         Mat::from_fn(n, n, |i, j| columns[i][j])
     }
 
+    /// The loads' near field per unit strength at `points` (those the loads evaluate), or none if
+    /// it would take more than a quarter of the memory allowed.
+    fn near_influence(&self, points: &[Vector3<f64>], core2: f64) -> NearInfluence {
+        if (points.len() * self.gamma.len() * 24) as u64 > self.options.memory_limit / 4 {
+            return NearInfluence::default();
+        }
+        // Each ring's corners in turning order, a trailing-edge ring's newest wake ring with it.
+        type Corners = [Vector3<f64>; 4];
+        let mut rings: Vec<(Corners, Option<Corners>)> = Vec::with_capacity(self.gamma.len());
+        for (surface, wake) in self.rings.iter().zip(&self.wakes) {
+            let rows: Vec<&[Vector3<f64>]> = surface.corners.chunks(surface.spanwise + 1).collect();
+            for (r, pair) in rows.windows(2).enumerate() {
+                let shed = (r + 1 == surface.chordwise).then(|| row_rings(&wake.rows[0], &wake.rows[1]));
+                for (j, ring) in row_rings(pair[0], pair[1]).into_iter().enumerate() {
+                    rings.push((ring, shed.as_ref().map(|shed| shed[j])));
+                }
+            }
+        }
+        let velocity = points
+            .par_iter()
+            .flat_map_iter(|p| {
+                rings.iter().map(move |(ring, shed)| {
+                    ring_velocity(p, ring, core2) + shed.map_or(Vector3::zeros(), |w| ring_velocity(p, &w, core2))
+                })
+            })
+            .collect();
+        NearInfluence { points: points.to_vec(), velocity }
+    }
+
     /// Stores the influences of wake ages not yet seen, while the motion allows.
     fn extend_cache(
         &mut self,
@@ -973,9 +1044,7 @@ impl<M: Motion> UnsteadyLattice<M> {
                     return Ok(());
                 }
                 cache.bytes += bytes;
-                let (front, back) = (&wake.rows[age], &wake.rows[age + 1]);
-                let corners: Vec<[Vector3<f64>; 4]> =
-                    (0..width).map(|j| [front[j], front[j + 1], back[j + 1], back[j]]).collect();
+                let corners = row_rings(&wake.rows[age], &wake.rows[age + 1]);
                 let normal: Vec<f64> = corners
                     .par_iter()
                     .flat_map_iter(|c| control.iter().zip(normals).map(|(p, n)| ring_velocity(p, c, core2).dot(n)))
@@ -1015,11 +1084,14 @@ impl<M: Motion> UnsteadyLattice<M> {
             let rows = [wake.rows[0].as_slice(), wake.rows[1].as_slice()];
             near.add(&rows, |_, j| wake.strengths[0][j], &[0]);
         }
-        let mut velocity = if symmetric {
-            self.mirrored(force_points, |points| near.velocities(points, core2))
-        } else {
-            near.velocities(force_points, core2)
+        let stationary = self.motion.is_stationary();
+        let field = |points: &[Vector3<f64>]| match stationary
+            .then(|| self.near_influence.get_or_init(|| self.near_influence(points, core2)))
+        {
+            Some(stored) if stored.points == points => stored.velocities(&self.gamma),
+            _ => near.velocities(points, core2),
         };
+        let mut velocity = if symmetric { self.mirrored(force_points, field) } else { field(force_points) };
         match &self.cache {
             Some(cache) => {
                 let m = force_points.len();

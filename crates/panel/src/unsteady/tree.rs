@@ -20,8 +20,14 @@
 //! are walked together ([`SegmentTree::velocities_at`]): a source node is taken whole for a
 //! whole target node where the sum of their radii is below θ times their distance, its field and
 //! that field's gradient at the target node's centre handed down the node's subtree as a
-//! first-order expansion. A roll-up's leaf-against-leaf sums may run in single precision from the
-//! source leaf's centre ([`Near::Single`]).
+//! first-order expansion ([`Expansion::Shared`]). A roll-up's leaf-against-leaf sums may run in
+//! single precision from the source leaf's centre ([`Near::Single`]).
+//!
+//! For a few thousand targets that need a small error (a wing's own points, against its far
+//! wake), each node also keeps its second moments, and a node far enough from every target of a
+//! target leaf is taken at each target to second order ([`Expansion::EachTarget`]): the error
+//! falls as θ³ and none comes from the targets' side (on the tests' sheet, a fifth of the shared
+//! expansion's error at θ = 0.1), so the walk may open wider for the same error.
 
 use super::sheet::Sheet;
 use crate::biot_savart::{reciprocal, segment_relative};
@@ -44,9 +50,16 @@ struct Node {
     radius: f64,
     element: Vector3<f64>,
     first: Matrix3<f64>,
+    second: Second,
     children: Option<[usize; 2]>,
     segments: std::ops::Range<usize>,
 }
+
+/// A node's second moments $S_n = \sum_k \alpha_{k,n}\,[\mathbf y_k \mathbf y_k^\mathsf T + \mathbf l_k \mathbf l_k^\mathsf T/12]$,
+/// one symmetric matrix for each component n of the elements ($\mathbf y_k$ a segment's midpoint
+/// from the centre, $\mathbf l_k$ the segment: its own length's share, exact for a straight
+/// segment).
+type Second = [Matrix3<f64>; 3];
 
 /// A segment: its ends and strength.
 type Segment = (Vector3<f64>, Vector3<f64>, f64);
@@ -57,6 +70,8 @@ pub(crate) struct SegmentTree {
     segments: Vec<Segment>,
     /// The nodes as the walks read them, root first, each left subtree before its right.
     nodes: Vec<Packed>,
+    /// Each node's second moments, in the nodes' order: what [`Expansion::EachTarget`] reads.
+    second: Vec<Second>,
     /// Each segment's ends from its leaf's centre and its strength over 4π, in single precision,
     /// if [`Self::with_single`] made them: what a near field in [`Near::Single`] reads.
     single: Option<Vec<[f32; 8]>>,
@@ -77,12 +92,27 @@ pub(crate) enum Near {
     Single,
 }
 
+/// How a grouped walk takes a source node whole.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Expansion {
+    /// For a whole target node at once where the sum of their radii is below θ times their
+    /// distance: the source's first moments, expanded to first order about the target node's
+    /// centre (the error falls as θ² from both sides). For targets by the thousand.
+    Shared,
+    /// At each target on its own where the source's radius is below θ times its least distance
+    /// to the target node, to second order in the source ([`expansion_lanes`]: the error falls as
+    /// θ³ and there is none from the target's side, so the node opens less for the same error).
+    /// For a few thousand targets that need a small error: a wing's own points.
+    EachTarget,
+}
+
 /// A grouped walk's squared core and squared opening angle.
 #[derive(Debug, Clone, Copy)]
 struct Walk {
     core2: f64,
     theta2: f64,
     near: Near,
+    expansion: Expansion,
 }
 
 /// A node as the walks read it: its sphere and its children, or (`leaf`) its segments' range,
@@ -122,6 +152,7 @@ impl SegmentTree {
         if !segments.is_empty() {
             build(&segments, 0, LEAF, 0, &mut nodes);
         }
+        let second = nodes.par_iter().map(|n| n.second).collect();
         let nodes: Vec<Packed> = nodes
             .par_iter()
             .map(|n| {
@@ -132,7 +163,7 @@ impl SegmentTree {
                 Packed { centre: n.centre, radius: n.radius, first, second, leaf, element: n.element, moment: n.first }
             })
             .collect();
-        Self { segments, nodes, single: None, theta }
+        Self { segments, nodes, second, single: None, theta }
     }
 
     /// The tree with the single-precision copy of its segments a walk in [`Near::Single`] reads.
@@ -199,19 +230,21 @@ impl SegmentTree {
     }
 
     /// [`Self::velocities`] at many targets at once, as a tree of their own (`points`: one point
-    /// tree serves every source tree the targets see): a target node and a source node interact
-    /// whole where the sum of their radii is below θ times the distance of their centres, the
-    /// source's field expanded to first order about the target node's centre (its error falls as
-    /// θ² from both sides). For targets by the thousand, such as a free wake's own vertices: the
-    /// walk is shared by a node's targets, and its near field goes eight targets at a time through
-    /// a kernel in the processor's widest vectors, in the precision `near` says ([`Near::Single`]
-    /// on a tree without [`Self::with_single`]'s copy runs in double precision).
+    /// tree serves every source tree the targets see), a source node taken whole as `expansion`
+    /// says: with [`Expansion::Shared`], for a whole target node where the sum of their radii is
+    /// below θ times the distance of their centres (for targets by the thousand, such as a free
+    /// wake's own vertices: the walk is shared by a node's targets); with
+    /// [`Expansion::EachTarget`], at each target of a leaf to second order. The near field goes
+    /// eight targets at a time through a kernel in the processor's widest vectors, in the
+    /// precision `near` says ([`Near::Single`] on a tree without [`Self::with_single`]'s copy runs
+    /// in double precision).
     pub(crate) fn velocities_at(
         &self,
         points: &PointTree<'_>,
         core2: f64,
         theta: f64,
         near: Near,
+        expansion: Expansion,
     ) -> Vec<Vector3<f64>> {
         let mut out = vec![Vector3::zeros(); points.points.len()];
         if self.nodes.is_empty() || points.nodes.is_empty() {
@@ -219,7 +252,7 @@ impl SegmentTree {
         }
         let mut sorted = vec![Vector3::zeros(); out.len()];
         let local = Local { centre: points.nodes[0].centre, value: Vector3::zeros(), gradient: Matrix3::zeros() };
-        self.descend(points, 0, vec![0], local, &mut sorted, Walk { core2, theta2: theta * theta, near });
+        self.descend(points, 0, vec![0], local, &mut sorted, Walk { core2, theta2: theta * theta, near, expansion });
         for (&k, v) in points.order.iter().zip(sorted) {
             out[k as usize] = v;
         }
@@ -238,20 +271,37 @@ impl SegmentTree {
         out: &mut [Vector3<f64>],
         walk: Walk,
     ) {
-        let Walk { core2, theta2, near } = walk;
+        let Walk { core2, theta2, near, expansion } = walk;
         let node = &points.nodes[t];
         let mut local = local.moved_to(node.centre);
-        let (mut deeper, mut direct) = (Vec::new(), Vec::new());
+        let (mut deeper, mut direct, mut expanded) = (Vec::new(), Vec::new(), Vec::new());
         let mut stack = candidates;
         while let Some(s) = stack.pop() {
             let source = &self.nodes[s as usize];
             let r = node.centre - source.centre;
-            let (distance2, reach) = (r.norm_squared(), node.radius + source.radius);
-            if reach * reach < theta2 * distance2 {
-                let (value, gradient) = far_field_and_gradient(&r, distance2.sqrt(), &source.element, &source.moment);
-                local.value += value;
-                local.gradient += gradient;
-                continue;
+            let distance2 = r.norm_squared();
+            match expansion {
+                Expansion::Shared => {
+                    let reach = node.radius + source.radius;
+                    if reach * reach < theta2 * distance2 {
+                        let (value, gradient) =
+                            far_field_and_gradient(&r, distance2.sqrt(), &source.element, &source.moment);
+                        local.value += value;
+                        local.gradient += gradient;
+                        continue;
+                    }
+                }
+                Expansion::EachTarget => {
+                    let apart = distance2.sqrt() - node.radius;
+                    if apart > 0.0 && source.radius * source.radius < theta2 * apart * apart {
+                        // Far from every target of the node: each of them takes it at its leaf.
+                        match node.children {
+                            Some(_) => deeper.push(s),
+                            None => expanded.push(s),
+                        }
+                        continue;
+                    }
+                }
             }
             match (source.leaf, node.children.is_some()) {
                 // Both leaves: segment by segment.
@@ -284,6 +334,10 @@ impl SegmentTree {
                 }
                 let targets = &targets[..node.targets.len()];
                 let op = LeafOp { targets, tree: self, direct: &direct, core2 };
+                let far = match expanded.is_empty() {
+                    true => [[0.0; TARGET_LEAF]; 3],
+                    false => pulp::Arch::new().dispatch(ExpansionOp { targets, tree: self, expanded: &expanded }),
+                };
                 let near = match (near, &self.single) {
                     (Near::Single, Some(single)) => pulp::Arch::new().dispatch(SingleLeafOp { op, single }),
                     _ => pulp::Arch::new().dispatch(op),
@@ -292,7 +346,7 @@ impl SegmentTree {
                     let p = targets[l];
                     *v = local.value
                         + local.gradient * (p - local.centre)
-                        + Vector3::new(near[0][l], near[1][l], near[2][l]);
+                        + Vector3::new(near[0][l] + far[0][l], near[1][l] + far[1][l], near[2][l] + far[2][l]);
                 }
             }
         }
@@ -336,8 +390,9 @@ fn build(segments: &[Segment], start: usize, leaf_size: usize, base: usize, node
 }
 
 /// The indices of `points` along their Morton (Z-order) curve, on one scale for every axis (the
-/// largest extent over 2¹⁶): consecutive halves of the order are compact regions, so the tree
-/// splits each node's range at its middle without sorting again.
+/// largest extent over 2²¹ − 1, a 63-bit code: a wake of 100 chords in cells of 5·10⁻⁵ chords,
+/// where 16 bits left 1.5·10⁻³): consecutive halves of the order are
+/// compact regions, so the tree splits each node's range at its middle without sorting again.
 fn morton_order(points: &[Vector3<f64>]) -> Vec<u32> {
     let (mut low, mut high) = (Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY));
     for p in points {
@@ -345,14 +400,15 @@ fn morton_order(points: &[Vector3<f64>]) -> Vec<u32> {
         high = high.sup(p);
     }
     let extent = (high - low).max();
-    let scale = if extent > 0.0 { 65535.0 / extent } else { 0.0 };
-    // Spreads 16 bits to every third bit.
+    let scale = if extent > 0.0 { f64::from((1u32 << 21) - 1) / extent } else { 0.0 };
+    // Spreads 21 bits to every third bit.
     let spread = |v: u64| {
-        let mut x = v & 0xffff;
-        x = (x | (x << 16)) & 0x0000_ff00_00ff;
-        x = (x | (x << 8)) & 0x00f0_0f00_f00f;
-        x = (x | (x << 4)) & 0x0c30_c30c_30c3;
-        (x | (x << 2)) & 0x2492_4924_9249
+        let mut x = v & 0x1f_ffff;
+        x = (x | (x << 32)) & 0x001f_0000_0000_ffff;
+        x = (x | (x << 16)) & 0x001f_0000_ff00_00ff;
+        x = (x | (x << 8)) & 0x100f_00f0_0f00_f00f;
+        x = (x | (x << 4)) & 0x10c3_0c30_c30c_30c3;
+        (x | (x << 2)) & 0x1249_2492_4924_9249
     };
     let mut keyed: Vec<(u64, u32)> = points
         .par_iter()
@@ -375,14 +431,19 @@ fn leaf(segments: &[Segment], start: usize) -> Node {
         high = high.sup(a).sup(b);
     }
     let centre = (low + high) / 2.0;
-    let (mut element, mut first) = (Vector3::zeros(), Matrix3::zeros());
+    let (mut element, mut first, mut second) = (Vector3::zeros(), Matrix3::zeros(), [Matrix3::zeros(); 3]);
     for (a, b, g) in segments {
-        let alpha = (b - a) * *g;
+        let (l, y) = (b - a, (a + b) / 2.0 - centre);
+        let alpha = l * *g;
         element += alpha;
-        first += alpha * ((a + b) / 2.0 - centre).transpose();
+        first += alpha * y.transpose();
+        let spread = y * y.transpose() + l * l.transpose() / 12.0;
+        for (s, alpha) in second.iter_mut().zip(alpha.iter()) {
+            *s += spread * *alpha;
+        }
     }
     let radius = (high - low).norm() / 2.0;
-    Node { low, high, centre, radius, element, first, children: None, segments: start..start + segments.len() }
+    Node { low, high, centre, radius, element, first, second, children: None, segments: start..start + segments.len() }
 }
 
 /// The node over two children: their box, their elements, and their first moments moved to its
@@ -392,6 +453,16 @@ fn parent(a: &Node, b: &Node, children: [usize; 2], segments: std::ops::Range<us
     let centre = (low + high) / 2.0;
     let first =
         a.first + a.element * (a.centre - centre).transpose() + b.first + b.element * (b.centre - centre).transpose();
+    // S_n = Σ S_c,n + T_c,n δᵀ + δ T_c,nᵀ + A_c,n δ δᵀ, with δ a child's centre from this one's
+    // and T_c,n the n-th row of its first moments.
+    let mut second = [Matrix3::zeros(); 3];
+    for child in [a, b] {
+        let d = child.centre - centre;
+        for (n, s) in second.iter_mut().enumerate() {
+            let row = child.first.row(n).transpose();
+            *s += child.second[n] + row * d.transpose() + d * row.transpose() + d * d.transpose() * child.element[n];
+        }
+    }
     Node {
         low,
         high,
@@ -399,6 +470,7 @@ fn parent(a: &Node, b: &Node, children: [usize; 2], segments: std::ops::Range<us
         radius: (high - low).norm() / 2.0,
         element: a.element + b.element,
         first,
+        second,
         children: Some(children),
         segments,
     }
@@ -409,7 +481,7 @@ fn parent(a: &Node, b: &Node, children: [usize; 2], segments: std::ops::Range<us
 /// $\mathbf a = \operatorname{ax}(T)$ and $\mathbf w = (T\mathbf R) \times \mathbf R$,
 /// $\mathbf v = \frac{1}{4\pi}[(\mathbf c - \mathbf a)/R^3 + 3\mathbf w/R^5]$ (the expansion of the module
 /// docs, $\operatorname{ax}(TJ) = \mathbf a/R^3 - 3\mathbf w/R^5$).
-#[inline]
+#[inline(always)]
 fn far_field(r: &Vector3<f64>, distance: f64, a: &Vector3<f64>, t: &Matrix3<f64>) -> Vector3<f64> {
     let inv = 1.0 / distance;
     let inv3 = inv * inv * inv;
@@ -482,6 +554,74 @@ impl pulp::WithSimd for LeafOp<'_> {
     }
 }
 
+/// The velocity the source nodes `expanded` induce at up to [`TARGET_LEAF`] targets, each
+/// node's expansion to second order at each target ([`Expansion::EachTarget`]), as pulp's
+/// operation.
+#[derive(Clone, Copy)]
+struct ExpansionOp<'a> {
+    targets: &'a [Vector3<f64>],
+    tree: &'a SegmentTree,
+    expanded: &'a [u32],
+}
+
+impl pulp::WithSimd for ExpansionOp<'_> {
+    type Output = [[f64; TARGET_LEAF]; 3];
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
+        expansion_lanes(self)
+    }
+}
+
+/// [`ExpansionOp`]'s body, the targets in lanes, one node at a time. With $\mathbf R$ from the
+/// node's centre, to [`far_field`]'s first-order field it adds the second-order one,
+/// $-\frac{1}{8\pi}[3\,\mathbf t\times\mathbf R/R^5 + 6\operatorname{ax}(W)/R^5 - 15\,\mathbf u\times\mathbf R/R^7]$
+/// with $t_n = \operatorname{tr} S_n$, $u_n = \mathbf R\cdot S_n\mathbf R$ and the rows of $W$ the
+/// $S_n\mathbf R$: from $\frac{1}{2}y_iy_j\,\partial_i\partial_j(1/R)$, the third term of $1/|\mathbf R - \mathbf y|$'s
+/// expansion, under $-\frac{1}{4\pi}\boldsymbol\alpha\times\nabla$.
+#[inline(always)]
+fn expansion_lanes(op: ExpansionOp<'_>) -> [[f64; TARGET_LEAF]; 3] {
+    let ExpansionOp { targets, tree, expanded } = op;
+    let mut sum = [[0.0; TARGET_LEAF]; 3];
+    let p = in_lanes(targets);
+    let eight_pi_inv = FOUR_PI_INV / 2.0;
+    for &s in expanded {
+        let node = &tree.nodes[s as usize];
+        let c = node.centre;
+        let q = tree.second[s as usize].map(|m| m * eight_pi_inv);
+        let trace = [q[0].trace(), q[1].trace(), q[2].trace()];
+        for l in 0..TARGET_LEAF {
+            let (x, y, z) = (p[0][l] - c.x, p[1][l] - c.y, p[2][l] - c.z);
+            let distance2 = x * x + y * y + z * z;
+            let distance = distance2.sqrt();
+            let (inv2, inv) = (1.0 / distance2, 1.0 / distance);
+            let inv5 = inv * inv2 * inv2;
+            let first = far_field(&Vector3::new(x, y, z), distance, &node.element, &node.moment);
+            let mut out = [first.x, first.y, first.z];
+            // Second order: W's rows S_n R, u_n = R · S_n R.
+            let mut wr = [[0.0; 3]; 3];
+            let mut un = [0.0; 3];
+            for n in 0..3 {
+                let m = &q[n];
+                wr[n] = [
+                    m[(0, 0)] * x + m[(0, 1)] * y + m[(0, 2)] * z,
+                    m[(1, 0)] * x + m[(1, 1)] * y + m[(1, 2)] * z,
+                    m[(2, 0)] * x + m[(2, 1)] * y + m[(2, 2)] * z,
+                ];
+                un[n] = wr[n][0] * x + wr[n][1] * y + wr[n][2] * z;
+            }
+            let (f3, f6, f15) = (3.0 * inv5, 6.0 * inv5, 15.0 * inv5 * inv2);
+            out[0] -= f3 * (trace[1] * z - trace[2] * y) + f6 * (wr[1][2] - wr[2][1]) - f15 * (un[1] * z - un[2] * y);
+            out[1] -= f3 * (trace[2] * x - trace[0] * z) + f6 * (wr[2][0] - wr[0][2]) - f15 * (un[2] * x - un[0] * z);
+            out[2] -= f3 * (trace[0] * y - trace[1] * x) + f6 * (wr[0][1] - wr[1][0]) - f15 * (un[0] * y - un[1] * x);
+            for (sum, o) in sum.iter_mut().zip(out) {
+                sum[l] += o;
+            }
+        }
+    }
+    sum
+}
+
 /// [`LeafOp`] in [`Near::Single`], reading the tree's single-precision segments.
 struct SingleLeafOp<'a> {
     op: LeafOp<'a>,
@@ -502,11 +642,7 @@ impl pulp::WithSimd for SingleLeafOp<'_> {
 #[inline(always)]
 fn leaf_lanes(op: LeafOp<'_>) -> [[f64; TARGET_LEAF]; 3] {
     let LeafOp { targets, tree, direct, core2 } = op;
-    let mut p = [[0.0; TARGET_LEAF]; 3];
-    for l in 0..TARGET_LEAF {
-        let t = targets[l.min(targets.len() - 1)];
-        (p[0][l], p[1][l], p[2][l]) = (t.x, t.y, t.z);
-    }
+    let p = in_lanes(targets);
     let mut sum = [[0.0; TARGET_LEAF]; 3];
     for &leaf in direct {
         let node = &tree.nodes[leaf as usize];
@@ -558,6 +694,18 @@ fn single_leaf_lanes(op: SingleLeafOp<'_>) -> [[f64; TARGET_LEAF]; 3] {
         }
     }
     total
+}
+
+/// Up to [`TARGET_LEAF`] targets in lanes, component by component; missing lanes repeat the last
+/// target.
+#[inline(always)]
+fn in_lanes(targets: &[Vector3<f64>]) -> [[f64; TARGET_LEAF]; 3] {
+    let mut p = [[0.0; TARGET_LEAF]; 3];
+    for l in 0..TARGET_LEAF {
+        let t = targets[l.min(targets.len() - 1)];
+        (p[0][l], p[1][l], p[2][l]) = (t.x, t.y, t.z);
+    }
+    p
 }
 
 /// Target nodes with more targets than this descend their two halves side by side.
@@ -660,17 +808,23 @@ mod tests {
         targets.extend((0..200).map(|k| Vector3::new(0.1 * k as f64 - 1.0, 0.37 * (k % 11) as f64 - 2.0, 0.3)));
         let exact = sheet.velocities(&targets, 1e-4);
         let scale = exact.iter().fold(0.0f64, |m, v| m.max(v.norm()));
-        let error = |theta: f64| {
+        let error = |theta: f64, expansion: Expansion| {
             let tree = SegmentTree::new(&sheet, theta);
-            let grouped = tree.velocities_at(&PointTree::new(&targets), 1e-4, theta, Near::Double);
+            let grouped = tree.velocities_at(&PointTree::new(&targets), 1e-4, theta, Near::Double, expansion);
             grouped.iter().zip(&exact).fold(0.0f64, |m, (a, b)| m.max((a - b).norm())) / scale
         };
         // Of the largest velocity; measured 9.4e-6, 1.1e-3, 6.2e-3, 2.6e-2 and 8.0e-2 at θ = 0.1,
         // 0.3, 0.5, 0.7 and 1.
-        let e: Vec<f64> = [0.0, 0.1, 0.3, 0.5, 0.7, 1.0].iter().map(|&t| error(t)).collect();
+        let e: Vec<f64> = [0.0, 0.1, 0.3, 0.5, 0.7, 1.0].iter().map(|&t| error(t, Expansion::Shared)).collect();
         assert!(e[0] < 1e-13, "{e:?}");
         assert!(e.windows(2).all(|w| w[0] <= w[1]), "{e:?}");
         assert!(e[1] < 3e-5 && e[2] < 3e-3 && e[3] < 1.5e-2 && e[4] < 6e-2 && e[5] < 0.2, "{e:?}");
+        // Each target on its own, to second order: measured 1.8e-6, 4.7e-5 and 2.7e-4 at θ = 0.1,
+        // 0.2 and 0.3 (a fifth and a quarter of the shared expansion's at 0.1 and 0.3).
+        let e: Vec<f64> = [0.0, 0.1, 0.2, 0.3].iter().map(|&t| error(t, Expansion::EachTarget)).collect();
+        assert!(e[0] < 1e-13, "{e:?}");
+        assert!(e.windows(2).all(|w| w[0] <= w[1]), "{e:?}");
+        assert!(e[1] < 5e-6 && e[2] < 1e-4 && e[3] < 6e-4, "{e:?}");
     }
 
     /// The single-precision near field is the double one to single precision's rounding, with
@@ -684,13 +838,39 @@ mod tests {
         let points = PointTree::new(&targets);
         for (theta, bound) in [(0.0, 1e-6), (1.0, 1e-6)] {
             let tree = SegmentTree::new(&sheet, theta).with_single();
-            let double = tree.velocities_at(&points, 1e-4, theta, Near::Double);
-            let single = tree.velocities_at(&points, 1e-4, theta, Near::Single);
+            let double = tree.velocities_at(&points, 1e-4, theta, Near::Double, Expansion::Shared);
+            let single = tree.velocities_at(&points, 1e-4, theta, Near::Single, Expansion::Shared);
             let scale = double.iter().fold(0.0f64, |m, v| m.max(v.norm()));
             let error = double.iter().zip(&single).fold(0.0f64, |m, (a, b)| m.max((a - b).norm())) / scale;
             // Measured 1.6e-7 at both.
             assert!(error < bound && error > 0.0, "θ = {theta}: {error}");
         }
+    }
+
+    /// A node's second-order expansion at one target: its error falls as the fifth power of the
+    /// distance (the field as the second, the relative error as the third), the first-order one's
+    /// as the fourth.
+    #[test]
+    fn the_second_order_expansion_is_the_sum_to_third_order() {
+        let sheet = sheet(6, 4);
+        let tree = SegmentTree::new(&sheet, 0.5);
+        let root = &tree.nodes[0];
+        let direction = Vector3::new(0.6, -0.48, 0.64);
+        let errors = |distance: f64| {
+            let p = root.centre + direction * distance;
+            let exact = sheet.velocities(&[p], 0.0)[0];
+            let r = p - root.centre;
+            let first = far_field(&r, r.norm(), &root.element, &root.moment);
+            let second = expansion_lanes(ExpansionOp { targets: &[p], tree: &tree, expanded: &[0] });
+            let second = Vector3::new(second[0][0], second[1][0], second[2][0]);
+            ((first - exact).norm(), (second - exact).norm(), exact.norm())
+        };
+        let (near, far) = (errors(4.0 * root.radius), errors(8.0 * root.radius));
+        // Measured (a sheet of strengths of both signs, whose net field is small): at 4 radii 0.48
+        // and 0.058 of the field; on doubling the distance they fall by 15.2 and 28.8.
+        assert!(near.1 < 0.2 * near.0, "{near:?}");
+        assert!(near.0 / far.0 > 12.0 && near.0 / far.0 < 20.0, "{near:?} {far:?}");
+        assert!(near.1 / far.1 > 24.0, "{near:?} {far:?}");
     }
 
     #[test]
