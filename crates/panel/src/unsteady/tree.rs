@@ -41,20 +41,6 @@ const LEAF: usize = 8;
 /// 1/(4π).
 const FOUR_PI_INV: f64 = 0.25 / std::f64::consts::PI;
 
-/// One node: its bounding sphere, its expansion, and its children or (a leaf) its segments.
-#[derive(Debug, Clone, Default)]
-struct Node {
-    low: Vector3<f64>,
-    high: Vector3<f64>,
-    centre: Vector3<f64>,
-    radius: f64,
-    element: Vector3<f64>,
-    first: Matrix3<f64>,
-    second: Second,
-    children: Option<[usize; 2]>,
-    segments: std::ops::Range<usize>,
-}
-
 /// A node's second moments $S_n = \sum_k \alpha_{k,n}\,[\mathbf y_k \mathbf y_k^\mathsf T + \mathbf l_k \mathbf l_k^\mathsf T/12]$,
 /// one symmetric matrix for each component n of the elements ($\mathbf y_k$ a segment's midpoint
 /// from the centre, $\mathbf l_k$ the segment: its own length's share, exact for a straight
@@ -68,8 +54,8 @@ type Segment = (Vector3<f64>, Vector3<f64>, f64);
 #[derive(Debug, Clone)]
 pub(crate) struct SegmentTree {
     segments: Vec<Segment>,
-    /// The nodes as the walks read them, root first, each left subtree before its right.
-    nodes: Vec<Packed>,
+    /// The nodes, root first, each left subtree before its right.
+    nodes: Vec<Node>,
     /// Each node's second moments, in the nodes' order: what [`Expansion::EachTarget`] reads.
     second: Vec<Second>,
     /// Each segment's ends from its leaf's centre and its strength over 4π, in single precision,
@@ -115,18 +101,37 @@ struct Walk {
     expansion: Expansion,
 }
 
-/// A node as the walks read it: its sphere and its children, or (`leaf`) its segments' range,
-/// then its expansion. One record a node: a node taken whole is read from the cache lines its
-/// test has just brought in (two arrays cost a second miss a node, a quarter of the walk's time).
-#[derive(Debug, Clone, Copy)]
-struct Packed {
+/// A node as the walks read it: its bounding sphere, its children or (a leaf) its segments'
+/// range, then its expansion. One record a node: a node taken whole is read from the cache lines
+/// its test has just brought in (a separate array of expansions costs a second miss a node taken:
+/// 1 000 steps of `free_wake_scaling` took 15 % longer with one).
+#[derive(Debug, Clone, Copy, Default)]
+struct Node {
     centre: Vector3<f64>,
     radius: f64,
+    /// The left child, or a leaf's first segment.
     first: u32,
+    /// The right child, or with [`LEAF_FLAG`] set the end of a leaf's segments (a tree holds
+    /// fewer than 2³¹ segments: 120 GB of them).
     second: u32,
-    leaf: bool,
+    /// The elements' sum $\mathbf A$.
     element: Vector3<f64>,
+    /// The elements' first moments $T$ about the centre.
     moment: Matrix3<f64>,
+}
+
+/// Marks a [`Node`] as a leaf.
+const LEAF_FLAG: u32 = 1 << 31;
+
+impl Node {
+    fn is_leaf(&self) -> bool {
+        self.second & LEAF_FLAG != 0
+    }
+
+    /// A leaf's segments in the tree's order.
+    fn segments(&self) -> std::ops::Range<usize> {
+        self.first as usize..(self.second & !LEAF_FLAG) as usize
+    }
 }
 
 /// Nodes with more segments than this build their two halves side by side.
@@ -147,22 +152,12 @@ impl SegmentTree {
                 (v[a as usize], v[b as usize], g)
             })
             .collect();
-        let mut nodes =
-            vec![Node::default(); if segments.is_empty() { 0 } else { subtree_nodes(segments.len(), LEAF) }];
+        let count = if segments.is_empty() { 0 } else { subtree_nodes(segments.len(), LEAF) };
+        let mut nodes = vec![Node::default(); count];
+        let mut second = vec![Second::default(); count];
         if !segments.is_empty() {
-            build(&segments, 0, LEAF, 0, &mut nodes);
+            build(&segments, 0, 0, Parts { nodes: &mut nodes, second: &mut second });
         }
-        let second = nodes.par_iter().map(|n| n.second).collect();
-        let nodes: Vec<Packed> = nodes
-            .par_iter()
-            .map(|n| {
-                let (first, second, leaf) = match n.children {
-                    Some([a, b]) => (a as u32, b as u32, false),
-                    None => (n.segments.start as u32, n.segments.end as u32, true),
-                };
-                Packed { centre: n.centre, radius: n.radius, first, second, leaf, element: n.element, moment: n.first }
-            })
-            .collect();
         Self { segments, nodes, second, single: None, theta }
     }
 
@@ -172,15 +167,15 @@ impl SegmentTree {
         let mut single = vec![[0.0f32; 8]; self.segments.len()];
         let mut rest = single.as_mut_slice();
         let mut parts = Vec::new();
-        for node in self.nodes.iter().filter(|n| n.leaf) {
-            let (part, tail) = std::mem::take(&mut rest).split_at_mut((node.second - node.first) as usize);
+        for node in self.nodes.iter().filter(|n| n.is_leaf()) {
+            let (part, tail) = std::mem::take(&mut rest).split_at_mut(node.segments().len());
             parts.push((node, part));
             rest = tail;
         }
         let segments = &self.segments;
         parts.into_par_iter().for_each(|(node, part)| {
             let c = node.centre;
-            for ((a, b, g), out) in segments[node.first as usize..node.second as usize].iter().zip(part) {
+            for ((a, b, g), out) in segments[node.segments()].iter().zip(part) {
                 let (a, b) = (a - c, b - c);
                 *out = [a.x, a.y, a.z, b.x, b.y, b.z, g * FOUR_PI_INV, 0.0].map(|v| v as f32);
             }
@@ -216,10 +211,10 @@ impl SegmentTree {
                 v += far_field(&r, distance2.sqrt(), &node.element, &node.moment);
                 continue;
             }
-            match node.leaf {
+            match node.is_leaf() {
                 false => stack.extend([node.first, node.second]),
                 true => {
-                    for (a, b, g) in &self.segments[node.first as usize..node.second as usize] {
+                    for (a, b, g) in &self.segments[node.segments()] {
                         let (r1, r2) = (p - a, p - b);
                         v += segment_relative(&r1, reciprocal(r1.norm()), &r2, reciprocal(r2.norm()), core2) * *g;
                     }
@@ -303,7 +298,7 @@ impl SegmentTree {
                     }
                 }
             }
-            match (source.leaf, node.children.is_some()) {
+            match (source.is_leaf(), node.children.is_some()) {
                 // Both leaves: segment by segment.
                 (true, false) => direct.push(s),
                 // The target node is the larger (or the source a leaf): its children look again.
@@ -362,31 +357,62 @@ fn subtree_nodes(n: usize, leaf: usize) -> usize {
     }
 }
 
+/// A node's arrays, or a subtree's part of them.
+struct Parts<'a> {
+    nodes: &'a mut [Node],
+    second: &'a mut [Second],
+}
+
+impl Parts<'_> {
+    /// The first `k` nodes and the rest.
+    fn split_at(self, k: usize) -> (Self, Self) {
+        let (n, m) = self.nodes.split_at_mut(k);
+        let (s, t) = self.second.split_at_mut(k);
+        (Parts { nodes: n, second: s }, Parts { nodes: m, second: t })
+    }
+}
+
+/// A built subtree's box and its expansion about the box's centre, for its parent.
+struct Built {
+    low: Vector3<f64>,
+    high: Vector3<f64>,
+    centre: Vector3<f64>,
+    element: Vector3<f64>,
+    first: Matrix3<f64>,
+    second: Second,
+}
+
 /// The subtree of `segments` (in the tree's order, the first at `start` of the whole) into
-/// `nodes` (exactly [`subtree_nodes`] of them, the first at index `base` of the tree), root first
-/// and each left subtree before its right. Large nodes build their halves side by side, into their
-/// own parts of `nodes`.
-fn build(segments: &[Segment], start: usize, leaf_size: usize, base: usize, nodes: &mut [Node]) {
+/// `parts` (exactly [`subtree_nodes`] nodes, the first at index `base` of the tree), root first
+/// and each left subtree before its right; returns its root. Large nodes build their halves side
+/// by side, into their own parts of the arrays.
+fn build(segments: &[Segment], start: usize, base: usize, parts: Parts<'_>) -> Built {
     let n = segments.len();
-    if n <= leaf_size {
-        nodes[0] = leaf(segments, start);
-        return;
-    }
-    let middle = n / 2;
-    let (left, right) = segments.split_at(middle);
-    let (head, rest) = nodes.split_at_mut(1);
-    let (a, b) = rest.split_at_mut(subtree_nodes(middle, leaf_size));
-    let children = [base + 1, base + 1 + a.len()];
-    if n > PARALLEL_BUILD {
-        rayon::join(
-            || build(left, start, leaf_size, children[0], a),
-            || build(right, start + middle, leaf_size, children[1], b),
-        );
+    let (head, rest) = parts.split_at(1);
+    let (built, links) = if n <= LEAF {
+        (leaf(segments), [start as u32, (start + n) as u32 | LEAF_FLAG])
     } else {
-        build(left, start, leaf_size, children[0], a);
-        build(right, start + middle, leaf_size, children[1], b);
-    }
-    head[0] = parent(&a[0], &b[0], children, start..start + n);
+        let middle = n / 2;
+        let (left, right) = segments.split_at(middle);
+        let (a, b) = rest.split_at(subtree_nodes(middle, LEAF));
+        let children = [base + 1, base + 1 + a.nodes.len()];
+        let (a, b) = if n > PARALLEL_BUILD {
+            rayon::join(|| build(left, start, children[0], a), || build(right, start + middle, children[1], b))
+        } else {
+            (build(left, start, children[0], a), build(right, start + middle, children[1], b))
+        };
+        (parent(&a, &b), children.map(|c| c as u32))
+    };
+    head.nodes[0] = Node {
+        centre: built.centre,
+        radius: (built.high - built.low).norm() / 2.0,
+        first: links[0],
+        second: links[1],
+        element: built.element,
+        moment: built.first,
+    };
+    head.second[0] = built.second;
+    built
 }
 
 /// The indices of `points` along their Morton (Z-order) curve, on one scale for every axis (the
@@ -423,8 +449,8 @@ fn morton_order(points: &[Vector3<f64>]) -> Vec<u32> {
     keyed.into_par_iter().map(|(_, k)| k).collect()
 }
 
-/// A leaf of `segments`, the first at `start` in the tree's order.
-fn leaf(segments: &[Segment], start: usize) -> Node {
+/// A leaf over `segments`.
+fn leaf(segments: &[Segment]) -> Built {
     let (mut low, mut high) = (Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY));
     for (a, b, _) in segments {
         low = low.inf(a).inf(b);
@@ -442,13 +468,12 @@ fn leaf(segments: &[Segment], start: usize) -> Node {
             *s += spread * *alpha;
         }
     }
-    let radius = (high - low).norm() / 2.0;
-    Node { low, high, centre, radius, element, first, second, children: None, segments: start..start + segments.len() }
+    Built { low, high, centre, element, first, second }
 }
 
 /// The node over two children: their box, their elements, and their first moments moved to its
 /// centre, $T = \sum_c T_c + \mathbf A_c(\mathbf C_c - \mathbf C)^\mathsf T$.
-fn parent(a: &Node, b: &Node, children: [usize; 2], segments: std::ops::Range<usize>) -> Node {
+fn parent(a: &Built, b: &Built) -> Built {
     let (low, high) = (a.low.inf(&b.low), a.high.sup(&b.high));
     let centre = (low + high) / 2.0;
     let first =
@@ -463,17 +488,7 @@ fn parent(a: &Node, b: &Node, children: [usize; 2], segments: std::ops::Range<us
             *s += child.second[n] + row * d.transpose() + d * row.transpose() + d * d.transpose() * child.element[n];
         }
     }
-    Node {
-        low,
-        high,
-        centre,
-        radius: (high - low).norm() / 2.0,
-        element: a.element + b.element,
-        first,
-        second,
-        children: Some(children),
-        segments,
-    }
+    Built { low, high, centre, element: a.element + b.element, first, second }
 }
 
 /// The velocity at `r` (from the node's centre, `distance` its length) of vortex elements of sum
@@ -645,8 +660,7 @@ fn leaf_lanes(op: LeafOp<'_>) -> [[f64; TARGET_LEAF]; 3] {
     let p = in_lanes(targets);
     let mut sum = [[0.0; TARGET_LEAF]; 3];
     for &leaf in direct {
-        let node = &tree.nodes[leaf as usize];
-        for (a, b, g) in &tree.segments[node.first as usize..node.second as usize] {
+        for (a, b, g) in &tree.segments[tree.nodes[leaf as usize].segments()] {
             let g = g * FOUR_PI_INV;
             for l in 0..TARGET_LEAF {
                 let r1 = [p[0][l] - a.x, p[1][l] - a.y, p[2][l] - a.z];
@@ -677,7 +691,7 @@ fn single_leaf_lanes(op: SingleLeafOp<'_>) -> [[f64; TARGET_LEAF]; 3] {
             (p[0][l], p[1][l], p[2][l]) = ((t.x - c.x) as f32, (t.y - c.y) as f32, (t.z - c.z) as f32);
         }
         let mut sum = [[0.0f32; TARGET_LEAF]; 3];
-        for s in &single[node.first as usize..node.second as usize] {
+        for s in &single[node.segments()] {
             for l in 0..TARGET_LEAF {
                 let r1 = [p[0][l] - s[0], p[1][l] - s[1], p[2][l] - s[2]];
                 let r2 = [p[0][l] - s[3], p[1][l] - s[4], p[2][l] - s[5]];
